@@ -1,0 +1,538 @@
+"""The numba time-stepping kernel of the blade model: the only hot loop of the package.
+
+Discretisation (see docs/numerics.md for the derivation)
+--------------------------------------------------------
+* The blade is ``N`` straight segments of length ``h = 1/N`` with angles ``theta_k`` at the segment
+  midpoints ``s_k = (k + 1/2) h``. Positions follow exactly from the angles (inextensible):
+  ``x_k = sum_{j<k} h i e^{-i theta_j} + (h/2) i e^{-i theta_k}``.
+* The governing equation is used in its integrated form: integrating Eq. (governing) of Luhar &
+  Nepf (2016) from ``s`` to the free tip gives the internal force ``(V + iT) e^{-i theta} = G(s)``,
+  ``G(s) = int_s^1 f ds'``, with ``f`` the external force density (buoyancy, drag, skin friction,
+  added mass, Froude-Krylov, minus blade inertia). With ``V = -theta_ss`` the normal part is
+
+      theta_ss + Re(e^{i theta} G) = 0,    theta(0) = 0,  theta_s(1) = 0,
+
+  and the tension is ``T = Im(e^{i theta} G)``, so the blade-parallel balance is satisfied exactly
+  and no separate tension solve is needed.
+* Time: BDF2 on the positions (``x_t``, ``x_tt`` are BDF2 differences of the exact positions, so
+  centripetal terms come for free); BDF1 on the very first step. Each step is solved by a
+  quasi-Newton iteration on the angles: quadratic drag and friction are linearised exactly in the
+  relative velocity (Newton), the tension enters through the rotation of the internal force, the
+  direction of the external forces is frozen within an iteration.
+* The linearised system couples every segment to all others through two cumulative integrals:
+  ``W(s) = int_0^s e^{-i theta} dtheta`` (displacement, from the base) and ``H(s) = int_s^1 df``
+  (force, from the tip). Its matrix is tridiagonal plus a rank-2 semiseparable part
+  (``cos(a - b) = cos a cos b + sin a sin b``). The solver eliminates it in O(N) with one sweep
+  from the tip (keeping the affine maps ``theta_{k+1}(theta_k, W_{k+1})`` and
+  ``H_{k+1}(theta_k, W_{k+1})``, 3x3 real) and one sweep from the base. This is Gaussian
+  elimination in a stable order, not shooting: no exponentially growing modes are propagated.
+
+All quantities are dimensionless as in the paper: ``s`` and ``x`` over ``l``, time ``omega t``,
+velocity over ``U_w``, forces per length over ``EI/l^3``.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+# status codes returned by run_blade
+OK = 0
+CYCLE_CAP = 1
+DIVERGED = 2
+NEWTON_FAILED = 3
+TIME_LIMIT = 4
+
+# indices into the per-step record array
+REC_FX, REC_FZ, REC_TIPX, REC_TIPZ, REC_FRIG, REC_POWER, REC_PRIG, REC_U0, \
+    REC_FDRAG, REC_FAM, REC_FFK, REC_FINERTIA, REC_FFRIC = range(13)
+NREC = 13
+
+
+@njit(cache=True)
+def _flow(z, t_cos, t_sin, nh, z0, dz, nz, ucos, usin, wcos, wsin, ramp, dramp):
+    """Dimensionless (u, w, u_t, w_t) at height z, with the harmonic factors of the current time."""
+    if nz == 1:
+        i = 0
+        wt = 0.0
+    else:
+        p = (z - z0) / dz
+        if p <= 0.0:
+            i = 0
+            wt = 0.0
+        elif p >= nz - 1:
+            i = nz - 2
+            wt = 1.0
+        else:
+            i = int(p)
+            wt = p - i
+    u = 0.0
+    w = 0.0
+    ut = 0.0
+    wtt = 0.0
+    for n in range(nh + 1):
+        if nz == 1:
+            uc = ucos[0, n]
+            us = usin[0, n]
+            wc = wcos[0, n]
+            ws = wsin[0, n]
+        else:
+            uc = ucos[i, n] + wt * (ucos[i + 1, n] - ucos[i, n])
+            us = usin[i, n] + wt * (usin[i + 1, n] - usin[i, n])
+            wc = wcos[i, n] + wt * (wcos[i + 1, n] - wcos[i, n])
+            ws = wsin[i, n] + wt * (wsin[i + 1, n] - wsin[i, n])
+        c = t_cos[n]
+        s = t_sin[n]
+        u += uc * c + us * s
+        w += wc * c + ws * s
+        ut += n * (us * c - uc * s)
+        wtt += n * (ws * c - wc * s)
+    return ramp * u, ramp * w, ramp * ut + dramp * u, ramp * wtt + dramp * w
+
+
+@njit(cache=True)
+def _ramp(t, t_ramp):
+    """Smooth start from rest: r = (1 - cos(pi t / t_ramp)) / 2 until t_ramp, then 1."""
+    if t_ramp <= 0.0 or t >= t_ramp:
+        return 1.0, 0.0
+    a = math.pi / t_ramp
+    return 0.5 * (1.0 - math.cos(a * t)), 0.5 * a * math.sin(a * t)
+
+
+@njit(cache=True)
+def _positions(theta, N, h, xr, xi, cth, sth):
+    """Midpoint positions from angles (exact for straight segments); returns the tip position."""
+    ar = 0.0
+    ai = 0.0
+    for k in range(N):
+        c = math.cos(theta[k])
+        s = math.sin(theta[k])
+        cth[k] = c
+        sth[k] = s
+        xr[k] = ar + 0.5 * h * s
+        xi[k] = ai + 0.5 * h * c
+        ar += h * s
+        ai += h * c
+    return ar, ai
+
+
+@njit(cache=True)
+def _forces(N, h, theta, cth, sth, xr, xi, vr, vi, accr, acci, t, tc, ts, nh, z0, dz, nz,
+            ucos, usin, wcos, wsin, ramp, dramp, cD, cF, cAM, cFK, mI, B, L,
+            fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di, nar, utr):
+    """External force density f (complex) per segment at the current iterate, plus the normal and
+    tangential relative velocities, the hydrodynamic part (for the power) and ``D = df/dtheta``,
+    the change of the segment's own force when it rotates at a fixed position."""
+    for k in range(N):
+        u, w, ut, wt = _flow(xi[k], tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin, ramp, dramp)
+        c = cth[k]
+        s = sth[k]
+        urr = u - L * vr[k]
+        uri = w - L * vi[k]
+        n = urr * c - uri * s
+        tg = urr * s + uri * c
+        atr = ut - L * accr[k]
+        ati = wt - L * acci[k]
+        na = atr * c - ati * s
+        ta = atr * s + ati * c
+        fn = cD * abs(n) * n + cAM * na
+        ft = cF * abs(tg) * tg
+        # rotating the segment turns the force and the projections: dn/dtheta = -t, dt/dtheta = n
+        dfn = -2.0 * cD * abs(n) * tg - cAM * ta
+        dft = 2.0 * cF * abs(tg) * n
+        Dr[k] = c * (dfn + ft) + s * (dft - fn)
+        Di[k] = -s * (dfn + ft) + c * (dft - fn)
+        # E fn + i E ft with E = c - i s
+        hr = fn * c + ft * s + cFK * ut
+        hi = -fn * s + ft * c + cFK * wt
+        fhr[k] = hr
+        fhi[k] = hi
+        fr[k] = hr - mI * accr[k]
+        fi[k] = hi + B - mI * acci[k]
+        nur[k] = n
+        tur[k] = tg
+        nar[k] = na
+        utr[k] = ut
+        ufr[k] = u
+        ufi[k] = w
+
+
+@njit(cache=True)
+def _sweep(N, h, cth, sth, A, Bt, Dr, Di, T, R, y, alpha, betar, betai, gamma):
+    """Solve the linearised step for the angle increments y in O(N) (see module docstring).
+
+    Equation per segment k:
+        (y_{k+1} - 2 y_k + y_{k-1}) / h^2 - T_k y_k + Re(dG_k e^{i theta_k}) = -R_k
+    with ghosts y_{-1} = -y_0 (clamped base) and y_N = y_{N-1} (moment-free tip),
+    dG_k = H_{k+1} + (h/2) J_k dx_k, dx_k = W_k + (h/2) E_k y_k, H_k = H_{k+1} + h J_k dx_k,
+    W_{k+1} = W_k + h E_k y_k, and J_k the (negative definite) force Jacobian in the rotated frame.
+    """
+    ih2 = 1.0 / (h * h)
+    # affine maps at k+1: y_{k+1} = a y_k + b.W_{k+1} + g ; H_{k+1} = Py y_k + PW W_{k+1} + p
+    a = 1.0
+    br = 0.0
+    bi = 0.0
+    g = 0.0
+    Pyr = 0.0
+    Pyi = 0.0
+    P00 = 0.0
+    P01 = 0.0
+    P10 = 0.0
+    P11 = 0.0
+    pr = 0.0
+    pi_ = 0.0
+    for k in range(N - 1, -1, -1):
+        c = cth[k]
+        s = sth[k]
+        er = c
+        ei = -s
+        Ak = A[k]
+        Bk = Bt[k]
+        # J = -[[A c^2 + B s^2, (B - A) c s], [(B - A) c s, B c^2 + A s^2]]
+        J00 = -(Ak * c * c + Bk * s * s)
+        J01 = -(Bk - Ak) * c * s
+        J11 = -(Bk * c * c + Ak * s * s)
+        # substitute W_{k+1} = W_k + h e y_k
+        a1 = a + h * (br * er + bi * ei)
+        Hyr = Pyr + h * (P00 * er + P01 * ei)
+        Hyi = Pyi + h * (P10 * er + P11 * ei)
+        # dG_mid = [Hy - h^2/4 A e] y_k + [HW + h/2 J] W_k + Hp
+        M00 = P00 + 0.5 * h * J00
+        M01 = P01 + 0.5 * h * J01
+        M10 = P10 + 0.5 * h * J01
+        M11 = P11 + 0.5 * h * J11
+        d = ((a1 - 2.0) * ih2 - T[k] + (er * Hyr + ei * Hyi) - 0.25 * h * h * Ak
+             + 0.5 * h * (er * Dr[k] + ei * Di[k]))
+        cWr = br * ih2 + (er * M00 + ei * M10)
+        cWi = bi * ih2 + (er * M01 + ei * M11)
+        c0 = g * ih2 + (er * pr + ei * pi_) + R[k]
+        inv = -1.0 / d
+        ak = ih2 * inv
+        bkr = cWr * inv
+        bki = cWi * inv
+        gk = c0 * inv
+        alpha[k] = ak
+        betar[k] = bkr
+        betai[k] = bki
+        gamma[k] = gk
+        # H_k = hh y_k + (HW + h J) W_k + Hp, then y_k -> (y_{k-1}, W_k)
+        hhr = Hyr - 0.5 * h * h * Ak * er + h * Dr[k]
+        hhi = Hyi - 0.5 * h * h * Ak * ei + h * Di[k]
+        N00 = P00 + h * J00
+        N01 = P01 + h * J01
+        N10 = P10 + h * J01
+        N11 = P11 + h * J11
+        Pyr = hhr * ak
+        Pyi = hhi * ak
+        P00 = N00 + hhr * bkr
+        P01 = N01 + hhr * bki
+        P10 = N10 + hhi * bkr
+        P11 = N11 + hhi * bki
+        pr = pr + hhr * gk
+        pi_ = pi_ + hhi * gk
+        a = ak
+        br = bkr
+        bi = bki
+        g = gk
+    # forward: y_0 = alpha_0 (-y_0) + gamma_0 (W_0 = 0)
+    y0 = gamma[0] / (1.0 + alpha[0])
+    y[0] = y0
+    Wr = h * cth[0] * y0
+    Wi = -h * sth[0] * y0
+    for k in range(1, N):
+        yk = alpha[k] * y[k - 1] + betar[k] * Wr + betai[k] * Wi + gamma[k]
+        y[k] = yk
+        Wr += h * cth[k] * yk
+        Wi -= h * sth[k] * yk
+
+
+@njit(cache=True)
+def _tip_cumulative(N, h, fr, fi, Gr, Gi):
+    """G at segment midpoints: sum_{m>k} h f_m + (h/2) f_k; returns G at the base."""
+    ar = 0.0
+    ai = 0.0
+    for k in range(N - 1, -1, -1):
+        Gr[k] = ar + 0.5 * h * fr[k]
+        Gi[k] = ai + 0.5 * h * fi[k]
+        ar += h * fr[k]
+        ai += h * fi[k]
+    return ar, ai
+
+
+@njit(cache=True)
+def _harmonic_factors(t, nh, tc, ts):
+    for n in range(nh + 1):
+        tc[n] = math.cos(n * t)
+        ts[n] = math.sin(n * t)
+
+
+@njit(cache=True)
+def _rigid_reference(N, h, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin, ramp, dramp,
+                     cD, cF, cAM, cFK):
+    """Base force and absorbed power of the same blade held rigid and upright (paper Eq. Fxrig)."""
+    F = 0.0
+    P = 0.0
+    if nz == 1:
+        u, w, ut, wt = _flow(0.0, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin, ramp, dramp)
+        fx = cD * abs(u) * u + (cAM + cFK) * ut
+        fz = cF * abs(w) * w + cFK * wt
+        return fx, fx * u + fz * w
+    for k in range(N):
+        u, w, ut, wt = _flow((k + 0.5) * h, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin,
+                             ramp, dramp)
+        fx = cD * abs(u) * u + (cAM + cFK) * ut
+        fz = cF * abs(w) * w + cFK * wt
+        F += h * fx
+        P += h * (fx * u + fz * w)
+    return F, P
+
+
+@njit(cache=True)
+def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
+              Ca, B, KC, L, S, rho_ratio, CD, CM, CF,
+              z0, dz, nz, ucos, usin, wcos, wsin, theta_init, still_water,
+              rec, th_hist, xr_hist, xi_hist, ten_hist, cyc_metrics, max_seconds_steps):
+    """Time-march one blade from rest to a periodic state.
+
+    Returns (status, cycles, step_of_failure, newton_iterations_total, max_newton_used).
+    ``rec`` (steps x NREC), ``th_hist``/``xr_hist``/``xi_hist``/``ten_hist`` (steps x N) hold the
+    last completed cycle; ``cyc_metrics`` (max_cycles x 3) the force RMS, tip excursion and
+    absorbed power of every cycle.
+    """
+    nh = ucos.shape[1] - 1
+    h = 1.0 / N
+    dt = 2.0 * math.pi / steps
+    t_ramp = ramp_cycles * 2.0 * math.pi
+    cD = 0.5 * CD * Ca
+    cF = 0.5 * CF * Ca
+    cAM = 0.5 * math.pi * math.pi * CM * Ca / KC
+    cFK = 2.0 * math.pi * Ca * S / KC
+    mI = cFK * rho_ratio * L
+
+    theta = theta_init.copy()
+    th_old = theta.copy()
+    th_old2 = theta.copy()
+    ths = np.empty(N)
+    y = np.empty(N)
+    cth = np.empty(N)
+    sth = np.empty(N)
+    xr = np.empty(N)
+    xi = np.empty(N)
+    vr = np.zeros(N)
+    vi = np.zeros(N)
+    accr = np.zeros(N)
+    acci = np.zeros(N)
+    fr = np.empty(N)
+    fi = np.empty(N)
+    fhr = np.empty(N)
+    fhi = np.empty(N)
+    nur = np.empty(N)
+    tur = np.empty(N)
+    ufr = np.empty(N)
+    ufi = np.empty(N)
+    Gr = np.empty(N)
+    Gi = np.empty(N)
+    Dr = np.empty(N)
+    Di = np.empty(N)
+    nar = np.empty(N)
+    utr = np.empty(N)
+    A = np.empty(N)
+    Bt = np.empty(N)
+    T = np.empty(N)
+    R = np.empty(N)
+    alpha = np.empty(N)
+    betar = np.empty(N)
+    betai = np.empty(N)
+    gamma = np.empty(N)
+    tc = np.empty(nh + 1)
+    ts = np.empty(nh + 1)
+
+    _positions(theta, N, h, xr, xi, cth, sth)
+    x1r = xr.copy()   # x^n
+    x1i = xi.copy()
+    x0r = xr.copy()   # x^{n-1}
+    x0i = xi.copy()
+    v1r = np.zeros(N)
+    v1i = np.zeros(N)
+    v0r = np.zeros(N)
+    v0i = np.zeros(N)
+    hvr = np.empty(N)
+    hvi = np.empty(N)
+    har = np.empty(N)
+    hai = np.empty(N)
+
+    total_newton = 0
+    max_used = 0
+    step = 0
+    prev_rms = -1.0
+    prev_exc = -1.0
+    for cycle in range(max_cycles):
+        sum_f2 = 0.0
+        tip_min = 1e300
+        tip_max = -1e300
+        pow_sum = 0.0
+        for j in range(steps):
+            step += 1
+            if max_seconds_steps > 0 and step > max_seconds_steps:
+                return TIME_LIMIT, cycle, step, total_newton, max_used
+            t = step * dt
+            if still_water:
+                ramp, dramp = 0.0, 0.0
+            else:
+                ramp, dramp = _ramp(t, t_ramp)
+            _harmonic_factors(t, nh, tc, ts)
+            first = step == 1
+            if first:
+                a = 1.0 / dt
+                for k in range(N):
+                    hvr[k] = -x1r[k] * a
+                    hvi[k] = -x1i[k] * a
+                    # acc = (v - v1)/dt = a (a x + hv) - v1 a
+                    har[k] = a * hvr[k] - v1r[k] * a
+                    hai[k] = a * hvi[k] - v1i[k] * a
+                for k in range(N):
+                    ths[k] = theta[k]
+            else:
+                a = 1.5 / dt
+                q = 0.5 / dt
+                for k in range(N):
+                    hvr[k] = (-4.0 * x1r[k] + x0r[k]) * q
+                    hvi[k] = (-4.0 * x1i[k] + x0i[k]) * q
+                    har[k] = a * hvr[k] + (-4.0 * v1r[k] + v0r[k]) * q
+                    hai[k] = a * hvi[k] + (-4.0 * v1i[k] + v0i[k]) * q
+                if step == 2:
+                    for k in range(N):
+                        ths[k] = 2.0 * theta[k] - th_old[k]
+                else:
+                    # quadratic extrapolation: O(dt^3) predictor, so one or two Newton steps do
+                    for k in range(N):
+                        ths[k] = 3.0 * (theta[k] - th_old[k]) + th_old2[k]
+            a2 = a * a
+            converged = False
+            for it in range(max_newton):
+                _positions(ths, N, h, xr, xi, cth, sth)
+                for k in range(N):
+                    vr[k] = a * xr[k] + hvr[k]
+                    vi[k] = a * xi[k] + hvi[k]
+                    accr[k] = a2 * xr[k] + har[k]
+                    acci[k] = a2 * xi[k] + hai[k]
+                _forces(N, h, ths, cth, sth, xr, xi, vr, vi, accr, acci, t, tc, ts, nh, z0, dz,
+                        nz, ucos, usin, wcos, wsin, ramp, dramp, cD, cF, cAM, cFK, mI, B, L,
+                        fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di, nar, utr)
+                Fx, Fz = _tip_cumulative(N, h, fr, fi, Gr, Gi)
+                ih2 = 1.0 / (h * h)
+                for k in range(N):
+                    c = cth[k]
+                    s = sth[k]
+                    V = Gr[k] * c - Gi[k] * s
+                    T[k] = Gr[k] * s + Gi[k] * c
+                    tm = -ths[0] if k == 0 else ths[k - 1]
+                    tp = ths[N - 1] if k == N - 1 else ths[k + 1]
+                    R[k] = (tp - 2.0 * ths[k] + tm) * ih2 + V
+                    A[k] = 2.0 * cD * abs(nur[k]) * L * a + cAM * L * a2 + mI * a2
+                    Bt[k] = 2.0 * cF * abs(tur[k]) * L * a + mI * a2
+                _sweep(N, h, cth, sth, A, Bt, Dr, Di, T, R, y, alpha, betar, betai, gamma)
+                ymax = 0.0
+                for k in range(N):
+                    ths[k] += y[k]
+                    ay = abs(y[k])
+                    if ay > ymax:
+                        ymax = ay
+                total_newton += 1
+                if it + 1 > max_used:
+                    max_used = it + 1
+                if not (ymax < 1e3):  # NaN or blow-up
+                    return DIVERGED, cycle, step, total_newton, max_used
+                if ymax < newton_tol:
+                    converged = True
+                    break
+            if not converged:
+                return NEWTON_FAILED, cycle, step, total_newton, max_used
+            # accept the step. Positions (the BDF history) are recomputed exactly from the final
+            # angles; forces and diagnostics are those of the last iterate, which differs from
+            # the final one by less than newton_tol -- a second force evaluation buys nothing.
+            for k in range(N):
+                th_old2[k] = th_old[k]
+                th_old[k] = theta[k]
+                theta[k] = ths[k]
+            tipr, tipi = _positions(theta, N, h, xr, xi, cth, sth)
+            for k in range(N):
+                vr[k] = a * xr[k] + hvr[k]
+                vi[k] = a * xi[k] + hvi[k]
+                accr[k] = a2 * xr[k] + har[k]
+                acci[k] = a2 * xi[k] + hai[k]
+            for k in range(N):
+                x0r[k] = x1r[k]
+                x0i[k] = x1i[k]
+                x1r[k] = xr[k]
+                x1i[k] = xi[k]
+                v0r[k] = v1r[k]
+                v0i[k] = v1i[k]
+                v1r[k] = vr[k]
+                v1i[k] = vi[k]
+            if not (abs(Fx) < 1e300 and abs(tipr) < 1e300):
+                return DIVERGED, cycle, step, total_newton, max_used
+            # diagnostics for this step
+            power = 0.0
+            fdrag = 0.0
+            fam = 0.0
+            ffk = 0.0
+            fin = 0.0
+            ffric = 0.0
+            for k in range(N):
+                power += h * (fhr[k] * ufr[k] + fhi[k] * ufi[k])
+                c = cth[k]
+                s = sth[k]
+                n = nur[k]
+                fdrag += h * cD * abs(n) * n * c
+                ftg = cF * abs(tur[k]) * tur[k]
+                ffric += h * ftg * s
+                fam += h * cAM * nar[k] * c
+                ffk += h * cFK * utr[k]
+                fin -= h * mI * accr[k]
+            Frig, Prig = _rigid_reference(N, h, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin,
+                                          ramp, dramp, cD, cF, cAM, cFK)
+            u0, w0, ut0, wt0 = _flow(0.0, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin,
+                                     ramp, dramp)
+            rec[j, REC_FX] = Fx
+            rec[j, REC_FZ] = Fz
+            rec[j, REC_TIPX] = tipr
+            rec[j, REC_TIPZ] = tipi
+            rec[j, REC_FRIG] = Frig
+            rec[j, REC_POWER] = power
+            rec[j, REC_PRIG] = Prig
+            rec[j, REC_U0] = u0
+            rec[j, REC_FDRAG] = fdrag
+            rec[j, REC_FAM] = fam
+            rec[j, REC_FFK] = ffk
+            rec[j, REC_FINERTIA] = fin
+            rec[j, REC_FFRIC] = ffric
+            for k in range(N):
+                th_hist[j, k] = theta[k]
+                xr_hist[j, k] = xr[k]
+                xi_hist[j, k] = xi[k]
+                ten_hist[j, k] = Gr[k] * sth[k] + Gi[k] * cth[k]
+            sum_f2 += Fx * Fx
+            pow_sum += power
+            if tipr < tip_min:
+                tip_min = tipr
+            if tipr > tip_max:
+                tip_max = tipr
+        rms = math.sqrt(sum_f2 / steps)
+        exc = tip_max - tip_min
+        pw = pow_sum / steps
+        cyc_metrics[cycle, 0] = rms
+        cyc_metrics[cycle, 1] = exc
+        cyc_metrics[cycle, 2] = pw
+        if cycle >= ramp_cycles + 1 and prev_rms >= 0.0:
+            d1 = abs(rms - prev_rms) <= tol * max(abs(rms), 1e-12)
+            d2 = abs(exc - prev_exc) <= tol * max(abs(exc), 1e-6 / L)
+            if still_water:
+                d1 = True
+                d2 = True
+            if d1 and d2:
+                return OK, cycle + 1, step, total_newton, max_used
+        prev_rms = rms
+        prev_exc = exc
+    return CYCLE_CAP, max_cycles, step, total_newton, max_used

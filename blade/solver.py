@@ -1,0 +1,348 @@
+"""Run one blade to its periodic state: the public solver front doors and their results.
+
+``solve`` takes the dimensionless groups of Luhar & Nepf (2016); ``solve_dimensional`` takes a
+blade and a wave in SI units and maps them to the groups exactly as the paper defines them.
+"""
+from __future__ import annotations
+
+import math
+import time
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import _kernel as K
+from .coefficients import resolve_coefficients, describe_models, CF_DEFAULT
+from .forcing import Forcing, sinusoid, linear_wave
+from .model import check_groups, dimensionless_groups, RHO_FRESHWATER, GRAVITY
+from ._validate import require_positive
+
+SOLVER_VERSION = "1.0"
+
+#: defaults for a single solve; chosen from the error-vs-run-time study (docs/performance.md)
+DEFAULT_N = 128
+DEFAULT_STEPS = 120
+DEFAULT_TOL = 1e-4
+DEFAULT_MAX_CYCLES = 80
+DEFAULT_NEWTON_TOL = 1e-6   # radians; Newton is quadratic, so the accepted iterate is far closer
+DEFAULT_MAX_NEWTON = 12
+MAX_REFINEMENTS = 3
+
+SUMMARY_KEYS = ("force_rms", "force_max", "rigid_force_rms", "rigid_force_max", "le_rms", "le_max",
+                "le_dissipation", "tip_excursion", "cycles", "converged", "seconds")
+
+
+class SolverError(RuntimeError):
+    """The solver could not produce a result for these parameters."""
+
+
+class DivergenceError(SolverError):
+    """The time integration blew up (or its nonlinear iteration failed) even after refinement."""
+
+    def __init__(self, message, *, time=None, cycle=None, params=None):
+        super().__init__(message)
+        self.time = time
+        self.cycle = cycle
+        self.params = params or {}
+
+
+@dataclass
+class BladeResult:
+    """A blade solved to its periodic state.
+
+    ``summary`` holds the cycle figures (dimensionless forces in units of ``EI/l^2``; effective
+    lengths and excursion ratios are pure numbers); ``to_dataset()`` returns the last cycle as an
+    ``xarray.Dataset``.
+    """
+
+    params: dict
+    summary: dict
+    time: np.ndarray
+    s: np.ndarray
+    records: np.ndarray
+    theta: np.ndarray
+    x: np.ndarray
+    z: np.ndarray
+    tension: np.ndarray
+    cycle_metrics: np.ndarray
+    forcing: Forcing
+    scales: dict = field(default_factory=dict)
+
+    def to_dataset(self):
+        """Last cycle as an ``xarray.Dataset`` with dims ``time`` and ``s`` (dimensionless)."""
+        import xarray as xr
+
+        R = K
+        rec = self.records
+
+        def v(dims, data, units, long_name):
+            return (dims, data, {"units": units, "long_name": long_name})
+
+        ds = xr.Dataset(
+            {
+                "theta": v(("time", "s"), self.theta, "rad", "blade angle from the vertical"),
+                "x": v(("time", "s"), self.x, "1", "horizontal position / blade length"),
+                "z": v(("time", "s"), self.z, "1", "height above base / blade length"),
+                "tension": v(("time", "s"), self.tension, "1", "tension / (EI/l^2)"),
+                "Fx": v(("time",), rec[:, R.REC_FX], "1", "horizontal base force / (EI/l^2)"),
+                "Fz": v(("time",), rec[:, R.REC_FZ], "1",
+                        "vertical base force (incl. net buoyancy) / (EI/l^2)"),
+                "Fx_rigid": v(("time",), rec[:, R.REC_FRIG], "1",
+                              "horizontal force on the rigid upright blade (paper Eq. Fxrig)"),
+                "Fx_drag": v(("time",), rec[:, R.REC_FDRAG], "1", "horizontal drag component"),
+                "Fx_added_mass": v(("time",), rec[:, R.REC_FAM], "1",
+                                   "horizontal added-mass component"),
+                "Fx_froude_krylov": v(("time",), rec[:, R.REC_FFK], "1",
+                                      "horizontal Froude-Krylov (virtual buoyancy) component"),
+                "Fx_inertia": v(("time",), rec[:, R.REC_FINERTIA], "1",
+                                "minus blade inertia, horizontal"),
+                "Fx_friction": v(("time",), rec[:, R.REC_FFRIC], "1",
+                                 "horizontal skin-friction component"),
+                "tip_x": v(("time",), rec[:, R.REC_TIPX], "1", "tip horizontal position / l"),
+                "tip_z": v(("time",), rec[:, R.REC_TIPZ], "1", "tip height / l"),
+                "power": v(("time",), rec[:, R.REC_POWER], "1",
+                           "power taken from the flow by the blade / (EI U_w / l^2)"),
+                "power_rigid": v(("time",), rec[:, R.REC_PRIG], "1",
+                                 "power taken from the flow by the rigid upright blade"),
+                "u_base": v(("time",), rec[:, R.REC_U0], "1", "horizontal velocity at the base / U_w"),
+            },
+            coords={
+                "time": ("time", self.time, {"units": "rad", "long_name": "wave phase omega t"}),
+                "s": ("s", self.s, {"units": "1", "long_name": "arc length / blade length"}),
+            },
+            attrs={**{k: (str(v) if isinstance(v, (bool, type(None))) else v)
+                      for k, v in self.params.items() if not isinstance(v, dict)},
+                   **{f"summary_{k}": (int(v) if isinstance(v, bool) else v)
+                      for k, v in self.summary.items() if isinstance(v, (int, float, bool))},
+                   "forcing": self.forcing.description,
+                   "solver_version": SOLVER_VERSION,
+                   "reference": "Luhar & Nepf (2016) J. Fluids Struct. 61, 20-41"},
+        )
+        return ds
+
+    def plot(self, path=None, **kw):
+        from .plots import plot_result
+        return plot_result(self, path, **kw)
+
+
+def _check_forcing(forcing):
+    if forcing is None:
+        return sinusoid()
+    if not isinstance(forcing, Forcing):
+        raise ValueError(f"forcing = {forcing!r}: expected a blade.forcing.Forcing "
+                         "(sinusoid(), harmonics(...), linear_wave(...), measured_field(...))")
+    return forcing
+
+
+def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAULT,
+          n=DEFAULT_N, steps_per_period=DEFAULT_STEPS, forcing=None, tol=DEFAULT_TOL,
+          max_cycles=DEFAULT_MAX_CYCLES, ramp_cycles=1, newton_tol=DEFAULT_NEWTON_TOL,
+          max_newton=DEFAULT_MAX_NEWTON, theta0=None, still_water=False, adapt=True,
+          max_seconds=None) -> BladeResult:
+    """Solve the Luhar & Nepf (2016) dynamic blade model to a periodic steady state.
+
+    Parameters
+    ----------
+    Ca : float
+        Cauchy number ``rho b U_w^2 l^3 / (EI)`` (> 0).
+    B : float
+        Buoyancy parameter ``(rho - rho_v) g b d l^3 / (EI)`` (negative for a blade heavier than
+        water).
+    KC : float
+        Keulegan-Carpenter number ``U_w T_w / b`` (> 0).
+    L : float
+        Blade length over wave excursion ``l / A_w`` (> 0).
+    S : float
+        Slenderness ``d / b`` (0 < S <= 1).
+    rho_ratio : float
+        Blade over water density ``rho_v / rho`` (> 0).
+    CD, CM, CF : float, callable or None
+        Drag, added-mass and skin-friction coefficients; ``None`` takes the default laws
+        (:mod:`blade.coefficients`): ``C_D = max(10 KC^(-1/3), 1.95)``, ``C_M(KC)`` flat-plate fit,
+        ``C_F = 0.1``.
+    n : int
+        Number of blade segments (grid points along ``s``).
+    steps_per_period : int
+        Time steps per wave period (the solver doubles it by itself if a run fails).
+    forcing : blade.forcing.Forcing, optional
+        The flow; default a uniform sinusoid ``u = cos(t)``.
+    tol : float
+        Periodic-state tolerance: stop when the cycle-to-cycle relative change of the force RMS
+        and of the tip excursion are both below it.
+    max_cycles : int
+        Cycle cap; a run that reaches it returns with ``converged = False`` and a warning.
+    ramp_cycles : float
+        Length of the smooth start-up ramp of the forcing, in periods.
+    theta0 : array_like, optional
+        Initial angles at the segment midpoints (default upright, at rest).
+    still_water : bool
+        No flow at all (free vibration from ``theta0``); the run lasts ``max_cycles`` periods.
+    adapt : bool
+        On divergence or a failed nonlinear iteration, retry with twice the steps per period
+        (up to three times) before raising :class:`DivergenceError`.
+    max_seconds : float, optional
+        Wall-time guard: a run that would exceed it stops with ``converged = False``.
+
+    Returns
+    -------
+    BladeResult
+    """
+    Ca, B, KC, L, S, rho_ratio = check_groups(Ca, B, KC, L, S, rho_ratio)
+    n = int(n)
+    steps_per_period = int(steps_per_period)
+    if n < 4:
+        raise ValueError(f"n = {n}: need at least 4 segments")
+    if steps_per_period < 8:
+        raise ValueError(f"steps_per_period = {steps_per_period}: need at least 8")
+    require_positive("tol", tol)
+    forcing = _check_forcing(forcing)
+    cd, cm, cf = resolve_coefficients(KC, CD, CM, CF)
+    if theta0 is None:
+        th0 = np.zeros(n)
+    else:
+        th0 = np.asarray(theta0, dtype=float).reshape(-1)
+        if th0.size != n or not np.all(np.isfinite(th0)):
+            raise ValueError(f"theta0 must hold {n} finite angles (one per segment)")
+    params = dict(Ca=Ca, B=B, KC=KC, L=L, S=S, rho_ratio=rho_ratio, CD=cd, CM=cm, CF=cf,
+                  coefficient_models=describe_models(CD, CM, CF), n=n,
+                  steps_per_period_requested=steps_per_period, tol=tol, max_cycles=int(max_cycles),
+                  ramp_cycles=float(ramp_cycles))
+    steps = steps_per_period
+    refinements = 0
+    t_start = time.perf_counter()
+    while True:
+        out = _run(n, steps, int(max_cycles), float(ramp_cycles), tol, newton_tol, int(max_newton),
+                   Ca, B, KC, L, S, rho_ratio, cd, cm, cf, forcing, th0, still_water,
+                   max_seconds, t_start)
+        status, cycles, fail_step = out[0], out[1], out[2]
+        if status in (K.DIVERGED, K.NEWTON_FAILED) and adapt and refinements < MAX_REFINEMENTS:
+            steps *= 2
+            refinements += 1
+            continue
+        break
+    seconds = time.perf_counter() - t_start
+    if status in (K.DIVERGED, K.NEWTON_FAILED):
+        why = "diverged" if status == K.DIVERGED else "nonlinear iteration did not converge"
+        t_fail = fail_step * 2 * math.pi / steps
+        raise DivergenceError(
+            f"blade solver {why} at t = {t_fail / (2 * math.pi):.3f} periods (cycle {cycles + 1}) "
+            f"with Ca={Ca:g}, B={B:g}, KC={KC:g}, L={L:g}, S={S:g}, rho_ratio={rho_ratio:g}, "
+            f"n={n}, steps_per_period={steps} after {refinements} refinement(s); "
+            "hint: try more steps per period (steps_per_period) or a finer grid (n)",
+            time=t_fail, cycle=cycles + 1, params=params)
+    return _result(out, params, forcing, n, steps, refinements, seconds, status, still_water)
+
+
+def _run(n, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton, Ca, B, KC, L, S,
+         rho_ratio, cd, cm, cf, forcing, th0, still_water, max_seconds, t_start):
+    rec = np.zeros((steps, K.NREC))
+    th = np.zeros((steps, n))
+    xr = np.zeros((steps, n))
+    xi = np.zeros((steps, n))
+    ten = np.zeros((steps, n))
+    cyc = np.zeros((max_cycles, 3))
+    z = forcing.z
+    dz = float(z[1] - z[0]) if z.size > 1 else 1.0
+    cap = 0
+    if max_seconds is not None:
+        # wall-time guard in steps: calibrated from a conservative per-segment-step cost
+        cap = max(1, int(float(max_seconds) / (n * 2.0e-7)))
+    status, cycles, fail_step, newton_total, newton_max = K.run_blade(
+        n, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
+        Ca, B, KC, L, S, rho_ratio, cd, cm, cf,
+        float(z[0]), dz, int(z.size), forcing.u_cos, forcing.u_sin, forcing.w_cos, forcing.w_sin,
+        th0, bool(still_water), rec, th, xr, xi, ten, cyc, cap)
+    return status, cycles, fail_step, newton_total, newton_max, rec, th, xr, xi, ten, cyc
+
+
+def _result(out, params, forcing, n, steps, refinements, seconds, status, still_water):
+    _, cycles, fail_step, newton_total, newton_max, rec, th, xr, xi, ten, cyc = out
+    converged = status == K.OK
+    if status == K.CYCLE_CAP and not still_water:
+        warnings.warn(f"blade solver hit the cycle cap ({cycles} cycles) before reaching a "
+                      f"periodic state to tol={params['tol']:g} (Ca={params['Ca']:g}, "
+                      f"L={params['L']:g}, KC={params['KC']:g}); result flagged converged=False",
+                      RuntimeWarning, stacklevel=3)
+    if status == K.TIME_LIMIT:
+        warnings.warn("blade solver stopped by its wall-time guard; result flagged "
+                      "converged=False", RuntimeWarning, stacklevel=3)
+    F = rec[:, K.REC_FX]
+    Fr = rec[:, K.REC_FRIG]
+    rms = float(np.sqrt(np.mean(F**2)))
+    rrms = float(np.sqrt(np.mean(Fr**2)))
+    fmax = float(np.max(np.abs(F)))
+    rmax = float(np.max(np.abs(Fr)))
+    P = float(np.mean(rec[:, K.REC_POWER]))
+    Pr = float(np.mean(rec[:, K.REC_PRIG]))
+    tip = rec[:, K.REC_TIPX]
+    L = params["L"]
+    tiny = 1e-300
+
+    def ratio(a, b):
+        return a / b if abs(b) > tiny else float("nan")
+
+    summary = {
+        "force_rms": rms,
+        "force_max": fmax,
+        "force_mean": float(np.mean(F)),
+        "rigid_force_rms": rrms,
+        "rigid_force_max": rmax,
+        "le_rms": ratio(rms, rrms),
+        "le_max": ratio(fmax, rmax),
+        "le_dissipation": ratio(P, Pr),
+        "power": P,
+        "rigid_power": Pr,
+        "tip_excursion": float(L * (tip.max() - tip.min()) / 2.0),
+        "cycles": int(cycles),
+        "converged": bool(converged),
+        "seconds": float(seconds),
+        "steps_per_period": int(steps),
+        "n": int(n),
+        "refinements": int(refinements),
+        "newton_iterations_mean": float(newton_total) / max(1, fail_step),
+        "newton_iterations_max": int(newton_max),
+    }
+    if still_water:
+        for k in ("le_rms", "le_max", "le_dissipation"):
+            summary[k] = float("nan")  # no flow, no rigid reference: documented, not silent
+    ncyc = int(min(cycles, cyc.shape[0]))
+    time_ = (np.arange(steps) + 1) * 2 * np.pi / steps + 2 * np.pi * (max(cycles, 1) - 1)
+    s = (np.arange(n) + 0.5) / n
+    return BladeResult(params=params, summary=summary, time=time_, s=s, records=rec, theta=th,
+                       x=xr, z=xi, tension=ten, cycle_metrics=cyc[:ncyc], forcing=forcing)
+
+
+def solve_dimensional(length, width, thickness, youngs_modulus, density, period, velocity=None,
+                      *, wave_height=None, depth=None, base_height=0.0, second_moment=None,
+                      section="flat", rho=RHO_FRESHWATER, g=GRAVITY, forcing=None, **kwargs):
+    """Solve a blade given in SI units.
+
+    Either ``velocity`` (orbital velocity amplitude ``U_w`` at the blade base [m s-1]) or
+    ``wave_height`` [m] and ``depth`` [m] (linear wave theory; the forcing then is the linear-wave
+    field with its depth dependence) must be given. Other keywords go to :func:`solve`.
+    The result's ``scales`` hold the dimensional units: force scale ``EI/l^2`` [N], so
+    ``summary['force_rms'] * scales['force']`` is in newtons.
+    """
+    if velocity is None:
+        if wave_height is None or depth is None:
+            raise ValueError("give either velocity (U_w at the blade base, m/s) or both "
+                             "wave_height and depth (m) for linear wave theory")
+        f = linear_wave(period, depth, length, height=wave_height, base_height=base_height, g=g)
+        velocity = f.dimensional["velocity"]
+        if forcing is None:
+            forcing = f
+    groups = dimensionless_groups(length, width, thickness, youngs_modulus, density, period,
+                                  velocity, second_moment=second_moment, section=section, rho=rho,
+                                  g=g)
+    res = solve(**groups.as_dict(), forcing=forcing, **kwargs)
+    EI = groups.Ca and rho * width * velocity**2 * length**3 / groups.Ca
+    res.scales = {"force": EI / length**2, "length": length, "velocity": velocity,
+                  "period": period, "EI": EI, "power": EI / length**2 * velocity}
+    res.summary["force_rms_N"] = res.summary["force_rms"] * res.scales["force"]
+    res.summary["force_max_N"] = res.summary["force_max"] * res.scales["force"]
+    res.summary["tip_excursion_m"] = res.summary["tip_excursion"] * 2 * velocity * period / (2 * math.pi)
+    res.params.update({"length_m": length, "width_m": width, "thickness_m": thickness,
+                       "youngs_modulus_Pa": youngs_modulus, "density_kg_m3": density,
+                       "period_s": period, "velocity_m_s": velocity})
+    return res

@@ -1,0 +1,194 @@
+"""The 64 laboratory cases of Luhar & Nepf (2016), Table 1, and their dimensionless groups.
+
+The cases live in ``scenarios/luhar2016/cases.csv`` at the top of the repository (see the README
+there for provenance and columns). This module reads them, derives ``Ca, B, KC, L, S, rho_ratio``
+with :func:`blade.model.dimensionless_groups`, and compares the derived groups with the values
+printed in Table 1.
+
+Functions
+---------
+find_luhar2016_cases()      path of ``scenarios/luhar2016/cases.csv`` (searched upward from this file)
+load_luhar2016_cases()      the 64 cases as a :class:`pandas.DataFrame`
+derive_groups(df)           the same frame with columns ``Ca, B, KC, L, S, rho_ratio`` added
+compare_with_table1(df)     long table: derived vs printed value, rounding interval, deviation
+"""
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+
+import pandas as pd
+
+from .model import GRAVITY, RHO_FRESHWATER, dimensionless_groups
+
+#: location of the case table relative to the repository root
+CASES_RELPATH = Path("scenarios") / "luhar2016" / "cases.csv"
+
+#: groups :func:`derive_groups` adds, in this order
+GROUP_COLUMNS = ("Ca", "B", "KC", "L", "S", "rho_ratio")
+
+#: columns the case table must have
+REQUIRED_COLUMNS = (
+    "case_id", "material", "length_m", "width_m", "thickness_m", "youngs_modulus_pa",
+    "density_kg_m3", "section_factor", "period_s", "velocity_m_s", "excursion_m",
+    "amplitude_nominal_m", "amplitude_measured_m",
+    "paper_Ca", "paper_B", "paper_KC", "paper_L",
+)
+
+#: Table 1 prints A_w to 0.1 cm; half of that is the rounding of the paper_L = l / A_w column
+EXCURSION_HALF_STEP_M = 0.0005
+
+
+def find_luhar2016_cases(start: str | os.PathLike | None = None) -> Path:
+    """Return the path of ``scenarios/luhar2016/cases.csv``.
+
+    The directories above ``start`` (default: this file, so it works from a source checkout or an
+    editable install wherever the current directory is) are searched in turn.
+
+    Raises
+    ------
+    FileNotFoundError
+        If no parent directory contains ``scenarios/luhar2016/cases.csv`` (e.g. a non-editable
+        install, which does not ship the scenarios folder).
+    """
+    here = Path(start if start is not None else __file__).resolve()
+    searched = [here] + list(here.parents) if here.is_dir() else list(here.parents)
+    for parent in searched:
+        candidate = parent / CASES_RELPATH
+        if candidate.is_file():
+            return candidate
+    raise FileNotFoundError(
+        f"could not find {CASES_RELPATH.as_posix()} in any directory above {here}; the Luhar & "
+        "Nepf (2016) cases ship with the repository, not with a built wheel. Use a source "
+        "checkout or an editable install (pip install -e .), or pass the file explicitly: "
+        "load_luhar2016_cases(path=...)")
+
+
+def load_luhar2016_cases(path: str | os.PathLike | None = None) -> pd.DataFrame:
+    """The 64 laboratory cases of Luhar & Nepf (2016, Table 1), one row per case.
+
+    Parameters
+    ----------
+    path : path-like, optional
+        The CSV to read; default :func:`find_luhar2016_cases`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns as described in ``scenarios/luhar2016/README.md`` (SI units), indexed 0..63 in
+        file order.
+
+    Raises
+    ------
+    FileNotFoundError
+        If the file cannot be found.
+    ValueError
+        If a required column is missing or ``case_id`` repeats.
+    """
+    p = Path(path) if path is not None else find_luhar2016_cases()
+    if not p.is_file():
+        raise FileNotFoundError(f"Luhar & Nepf (2016) case table not found: {p}")
+    df = pd.read_csv(p)
+    missing = [c for c in REQUIRED_COLUMNS if c not in df.columns]
+    if missing:
+        raise ValueError(f"{p}: missing column(s) {missing}")
+    dup = df["case_id"][df["case_id"].duplicated()].tolist()
+    if dup:
+        raise ValueError(f"{p}: repeated case_id(s) {dup}")
+    return df
+
+
+def derive_groups(df: pd.DataFrame, rho: float | None = None, g: float = GRAVITY) -> pd.DataFrame:
+    """Add the dimensionless groups ``Ca, B, KC, L, S, rho_ratio`` to a copy of ``df``.
+
+    Each row goes through :func:`blade.model.dimensionless_groups` with ``section`` set to the
+    row's ``section_factor`` (``I = c b d^3``).
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        Cases as returned by :func:`load_luhar2016_cases`.
+    rho : float, optional
+        Water density [kg m-3]; default the ``water_density_kg_m3`` column if present, else 1000.
+    g : float
+        Gravitational acceleration [m s-2].
+    """
+    out = df.copy()
+    if rho is not None:
+        rhos = [float(rho)] * len(df)
+    elif "water_density_kg_m3" in df.columns:
+        rhos = df["water_density_kg_m3"].astype(float).tolist()
+    else:
+        rhos = [RHO_FRESHWATER] * len(df)
+    rows = []
+    for (_, r), rho_i in zip(df.iterrows(), rhos):
+        grp = dimensionless_groups(
+            length=r["length_m"], width=r["width_m"], thickness=r["thickness_m"],
+            youngs_modulus=r["youngs_modulus_pa"], density=r["density_kg_m3"],
+            period=r["period_s"], velocity=r["velocity_m_s"],
+            section=float(r["section_factor"]), rho=rho_i, g=g)
+        rows.append(grp.as_dict())
+    groups = pd.DataFrame(rows, index=df.index, columns=list(GROUP_COLUMNS))
+    for c in GROUP_COLUMNS:
+        out[c] = groups[c]
+    return out
+
+
+def _interval(group: str, row) -> tuple[float, float]:
+    """Range of true values that Table 1's printed number (or, for L, its A_w) is a rounding of."""
+    if group == "L":
+        a = row["excursion_m"]
+        return (row["length_m"] / (a + EXCURSION_HALF_STEP_M),
+                row["length_m"] / (a - EXCURSION_HALF_STEP_M))
+    v, half = row[f"paper_{group}"], 0.5 * row[f"paper_{group}_step"]
+    return v - half, v + half
+
+
+def compare_with_table1(df: pd.DataFrame, rtol: float = 1e-9) -> pd.DataFrame:
+    """Compare derived ``Ca, B, KC, L`` with Table 1, one row per case and group.
+
+    ``df`` must have the group columns (see :func:`derive_groups`; they are derived if absent)
+    and the ``paper_*_step`` columns giving the place value of the last printed digit.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``case_id, material, length_m, group, derived, paper, lo, hi, rel_dev, excess,
+        within_rounding, velocity_shift_m_s``:
+
+        - ``lo, hi``: the interval the printed value is a rounding of (for ``L``: ``l/A_w`` over
+          ``A_w`` +- 0.05 cm, the rounding of Table 1's excursion);
+        - ``rel_dev = derived / paper - 1``;
+        - ``excess``: relative distance of ``derived`` outside ``[lo, hi]`` (``derived/hi - 1``
+          above, ``derived/lo - 1`` below, 0 inside);
+        - ``velocity_shift_m_s`` (``Ca`` only): the smallest change of ``U_w`` that would bring
+          ``Ca`` (proportional to ``U_w^2``) into ``[lo, hi]``; 0 when already inside.
+    """
+    if not all(c in df.columns for c in GROUP_COLUMNS):
+        df = derive_groups(df)
+    recs = []
+    for _, r in df.iterrows():
+        for group in ("Ca", "B", "KC", "L"):
+            lo, hi = _interval(group, r)
+            x = float(r[group])
+            if x > hi * (1 + rtol):
+                excess = x / hi - 1.0
+            elif x < lo * (1 - rtol):
+                excess = x / lo - 1.0
+            else:
+                excess = 0.0
+            shift = float("nan")
+            if group == "Ca":
+                u = float(r["velocity_m_s"])
+                target = hi if excess > 0 else lo if excess < 0 else x
+                shift = u * math.sqrt(target / x) - u
+            recs.append(dict(case_id=r["case_id"], material=r["material"], length_m=r["length_m"],
+                             group=group, derived=x, paper=float(r[f"paper_{group}"]), lo=lo, hi=hi,
+                             rel_dev=x / float(r[f"paper_{group}"]) - 1.0, excess=excess,
+                             within_rounding=excess == 0.0, velocity_shift_m_s=shift))
+    return pd.DataFrame.from_records(recs)
+
+
+__all__ = ["find_luhar2016_cases", "load_luhar2016_cases", "derive_groups", "compare_with_table1",
+           "CASES_RELPATH", "GROUP_COLUMNS"]
