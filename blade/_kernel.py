@@ -43,11 +43,24 @@ CYCLE_CAP = 1
 DIVERGED = 2
 NEWTON_FAILED = 3
 TIME_LIMIT = 4
+THROUGH_BED = 5
 
 # indices into the per-step record array
 REC_FX, REC_FZ, REC_TIPX, REC_TIPZ, REC_FRIG, REC_POWER, REC_PRIG, REC_U0, \
     REC_FDRAG, REC_FAM, REC_FFK, REC_FINERTIA, REC_FFRIC = range(13)
 NREC = 13
+
+#: floor of the relative speed in the drag Jacobian (units of U_w)
+JAC_FLOOR = 0.02
+#: largest angle change [rad] one Newton iteration may take (a trust region)
+NEWTON_MAX_STEP = 0.5
+#: bed penalty stiffness per unit of the largest load scale (quadratic penalty):
+#: the bed carries the full load at a penetration of about 1e-2 l
+BED_STIFFNESS = 1.0e2
+#: penetration (over l) at which the bed pushes back with BED_STIFFNESS x 1e-2 of the load
+BED_INV_DEPTH = 1.0e2
+#: a blade more than this (over l) below the bed has tunnelled through it: reported, not used
+BED_TOLERANCE = 0.05
 
 
 @njit(cache=True)
@@ -120,7 +133,7 @@ def _positions(theta, N, h, xr, xi, cth, sth):
 @njit(cache=True)
 def _forces(N, h, theta, cth, sth, xr, xi, vr, vi, accr, acci, t, tc, ts, nh, z0, dz, nz,
             ucos, usin, wcos, wsin, ramp, dramp, cD, cF, cAM, cFK, mI, B, L,
-            fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di, nar, utr):
+            fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di, nar, utr, zbed, kbed, Kb):
     """External force density f (complex) per segment at the current iterate, plus the normal and
     tangential relative velocities, the hydrodynamic part (for the power) and ``D = df/dtheta``,
     the change of the segment's own force when it rotates at a fixed position."""
@@ -150,6 +163,15 @@ def _forces(N, h, theta, cth, sth, xr, xi, vr, vi, accr, acci, t, tc, ts, nh, z0
         fhi[k] = hi
         fr[k] = hr - mI * accr[k]
         fi[k] = hi + B - mI * acci[k]
+        # the bed: a stiff penalty keeps the blade from passing below it (a flexible blade
+        # pushed over by the flow lies on the bed instead of wrapping through it)
+        pen = zbed - xi[k]
+        if pen > 0.0:
+            # quadratic in the penetration so that force and Jacobian switch on smoothly
+            fi[k] += kbed * pen * pen * BED_INV_DEPTH
+            Kb[k] = 2.0 * kbed * pen * BED_INV_DEPTH
+        else:
+            Kb[k] = 0.0
         nur[k] = n
         tur[k] = tg
         nar[k] = na
@@ -159,7 +181,7 @@ def _forces(N, h, theta, cth, sth, xr, xi, vr, vi, accr, acci, t, tc, ts, nh, z0
 
 
 @njit(cache=True)
-def _sweep(N, h, cth, sth, A, Bt, Dr, Di, T, R, y, alpha, betar, betai, gamma):
+def _sweep(N, h, cth, sth, A, Bt, Dr, Di, Kb, T, R, y, alpha, betar, betai, gamma):
     """Solve the linearised step for the angle increments y in O(N) (see module docstring).
 
     Equation per segment k:
@@ -192,7 +214,7 @@ def _sweep(N, h, cth, sth, A, Bt, Dr, Di, T, R, y, alpha, betar, betai, gamma):
         # J = -[[A c^2 + B s^2, (B - A) c s], [(B - A) c s, B c^2 + A s^2]]
         J00 = -(Ak * c * c + Bk * s * s)
         J01 = -(Bk - Ak) * c * s
-        J11 = -(Bk * c * c + Ak * s * s)
+        J11 = -(Bk * c * c + Ak * s * s) - Kb[k]
         # substitute W_{k+1} = W_k + h e y_k
         a1 = a + h * (br * er + bi * ei)
         Hyr = Pyr + h * (P00 * er + P01 * ei)
@@ -202,7 +224,10 @@ def _sweep(N, h, cth, sth, A, Bt, Dr, Di, T, R, y, alpha, betar, betai, gamma):
         M01 = P01 + 0.5 * h * J01
         M10 = P10 + 0.5 * h * J01
         M11 = P11 + 0.5 * h * J11
-        d = ((a1 - 2.0) * ih2 - T[k] + (er * Hyr + ei * Hyi) - 0.25 * h * h * Ak
+        # J e: the force response to the segment's own displacement (h/2 e y_k)
+        Jer = J00 * er + J01 * ei
+        Jei = J01 * er + J11 * ei
+        d = ((a1 - 2.0) * ih2 - T[k] + (er * Hyr + ei * Hyi) + 0.25 * h * h * (er * Jer + ei * Jei)
              + 0.5 * h * (er * Dr[k] + ei * Di[k]))
         cWr = br * ih2 + (er * M00 + ei * M10)
         cWi = bi * ih2 + (er * M01 + ei * M11)
@@ -217,8 +242,8 @@ def _sweep(N, h, cth, sth, A, Bt, Dr, Di, T, R, y, alpha, betar, betai, gamma):
         betai[k] = bki
         gamma[k] = gk
         # H_k = hh y_k + (HW + h J) W_k + Hp, then y_k -> (y_{k-1}, W_k)
-        hhr = Hyr - 0.5 * h * h * Ak * er + h * Dr[k]
-        hhi = Hyi - 0.5 * h * h * Ak * ei + h * Di[k]
+        hhr = Hyr + 0.5 * h * h * Jer + h * Dr[k]
+        hhi = Hyi + 0.5 * h * h * Jei + h * Di[k]
         N00 = P00 + h * J00
         N01 = P01 + h * J01
         N10 = P10 + h * J01
@@ -289,13 +314,71 @@ def _rigid_reference(N, h, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin, ramp,
 
 
 @njit(cache=True)
+def _newton(N, h, ths, a, hvr, hvi, har, hai, t, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin,
+            ramp, dramp, cD, cF, cAM, cFK, mI, B, L, zbed, kbed, newton_tol, max_newton,
+            xr, xi, cth, sth, vr, vi, accr, acci, fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di,
+            nar, utr, Kb, Gr, Gi, A, Bt, T, R, y, alpha, betar, betai, gamma):
+    """Quasi-Newton iterations for the angles at the new time level, from the guess in ths.
+
+    Returns (code, iterations, Fx, Fz): code 0 converged, 1 not converged, 2 blew up. The force
+    arrays are left at the last iterate.
+    """
+    a2 = a * a
+    Fx = 0.0
+    Fz = 0.0
+    ih2 = 1.0 / (h * h)
+    for it in range(max_newton):
+        _positions(ths, N, h, xr, xi, cth, sth)
+        for k in range(N):
+            vr[k] = a * xr[k] + hvr[k]
+            vi[k] = a * xi[k] + hvi[k]
+            accr[k] = a2 * xr[k] + har[k]
+            acci[k] = a2 * xi[k] + hai[k]
+        _forces(N, h, ths, cth, sth, xr, xi, vr, vi, accr, acci, t, tc, ts, nh, z0, dz,
+                nz, ucos, usin, wcos, wsin, ramp, dramp, cD, cF, cAM, cFK, mI, B, L,
+                fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di, nar, utr, zbed, kbed, Kb)
+        Fx, Fz = _tip_cumulative(N, h, fr, fi, Gr, Gi)
+        for k in range(N):
+            c = cth[k]
+            s = sth[k]
+            V = Gr[k] * c - Gi[k] * s
+            T[k] = Gr[k] * s + Gi[k] * c
+            tm = -ths[0] if k == 0 else ths[k - 1]
+            tp = ths[N - 1] if k == N - 1 else ths[k + 1]
+            R[k] = (tp - 2.0 * ths[k] + tm) * ih2 + V
+            # d(|n| n)/dn = 2|n| vanishes where the blade moves with the water; a floor keeps
+            # the iteration matrix well conditioned there (only the iteration changes, not the
+            # converged answer)
+            A[k] = 2.0 * cD * max(abs(nur[k]), JAC_FLOOR) * L * a + cAM * L * a2 + mI * a2
+            Bt[k] = 2.0 * cF * max(abs(tur[k]), JAC_FLOOR) * L * a + mI * a2
+        _sweep(N, h, cth, sth, A, Bt, Dr, Di, Kb, T, R, y, alpha, betar, betai, gamma)
+        ymax = 0.0
+        for k in range(N):
+            ay = abs(y[k])
+            if ay > ymax:
+                ymax = ay
+        if not (ymax < 1e3):  # NaN or blow-up
+            return 2, it + 1, Fx, Fz
+        # trust region: no iteration turns a segment by more than NEWTON_MAX_STEP
+        lam = 1.0
+        if ymax > NEWTON_MAX_STEP:
+            lam = NEWTON_MAX_STEP / ymax
+        for k in range(N):
+            ths[k] += lam * y[k]
+        if ymax < newton_tol and lam == 1.0:
+            return 0, it + 1, Fx, Fz
+    return 1, max_newton, Fx, Fz
+
+
+@njit(cache=True)
 def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
               Ca, B, KC, L, S, rho_ratio, CD, CM, CF,
-              z0, dz, nz, ucos, usin, wcos, wsin, theta_init, still_water,
+              z0, dz, nz, ucos, usin, wcos, wsin, theta_init, still_water, zbed,
               rec, th_hist, xr_hist, xi_hist, ten_hist, cyc_metrics, max_seconds_steps):
     """Time-march one blade from rest to a periodic state.
 
-    Returns (status, cycles, step_of_failure, newton_iterations_total, max_newton_used).
+    Returns (status, cycles, step_of_failure, newton_iterations_total, max_newton_used,
+    backward-Euler sub-steps taken).
     ``rec`` (steps x NREC), ``th_hist``/``xr_hist``/``xi_hist``/``ten_hist`` (steps x N) hold the
     last completed cycle; ``cyc_metrics`` (max_cycles x 3) the force RMS, tip excursion and
     absorbed power of every cycle.
@@ -337,6 +420,8 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
     Di = np.empty(N)
     nar = np.empty(N)
     utr = np.empty(N)
+    Kb = np.zeros(N)
+    kbed = BED_STIFFNESS * (1.0 + cD + abs(B))
     A = np.empty(N)
     Bt = np.empty(N)
     T = np.empty(N)
@@ -347,6 +432,12 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
     gamma = np.empty(N)
     tc = np.empty(nh + 1)
     ts = np.empty(nh + 1)
+    thsub = np.empty(N)
+    xsr = np.empty(N)
+    xsi = np.empty(N)
+    vsr = np.empty(N)
+    vsi = np.empty(N)
+    substeps = 0
 
     _positions(theta, N, h, xr, xi, cth, sth)
     x1r = xr.copy()   # x^n
@@ -375,7 +466,7 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
         for j in range(steps):
             step += 1
             if max_seconds_steps > 0 and step > max_seconds_steps:
-                return TIME_LIMIT, cycle, step, total_newton, max_used
+                return TIME_LIMIT, cycle, step, total_newton, max_used, substeps
             t = step * dt
             if still_water:
                 ramp, dramp = 0.0, 0.0
@@ -408,47 +499,65 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                     # quadratic extrapolation: O(dt^3) predictor, so one or two Newton steps do
                     for k in range(N):
                         ths[k] = 3.0 * (theta[k] - th_old[k]) + th_old2[k]
+            code, its, Fx, Fz = _newton(
+                N, h, ths, a, hvr, hvi, har, hai, t, tc, ts, nh, z0, dz, nz, ucos, usin, wcos,
+                wsin, ramp, dramp, cD, cF, cAM, cFK, mI, B, L, zbed, kbed, newton_tol, max_newton,
+                xr, xi, cth, sth, vr, vi, accr, acci, fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di,
+                nar, utr, Kb, Gr, Gi, A, Bt, T, R, y, alpha, betar, betai, gamma)
+            total_newton += its
+            if its > max_used:
+                max_used = its
+            if code != 0:
+                # sub-cycling: redo the step as m backward-Euler sub-steps from the last accepted
+                # state (fast transients such as a whipping tip); BDF2 resumes afterwards, since
+                # the history stays on the uniform grid
+                done = False
+                for m in (4, 16, 64):
+                    for k in range(N):
+                        thsub[k] = theta[k]
+                        xsr[k] = x1r[k]
+                        xsi[k] = x1i[k]
+                        vsr[k] = v1r[k]
+                        vsi[k] = v1i[k]
+                    good = True
+                    for sub in range(m):
+                        tsub = t - dt + (sub + 1) * dt / m
+                        if still_water:
+                            ramp, dramp = 0.0, 0.0
+                        else:
+                            ramp, dramp = _ramp(tsub, t_ramp)
+                        _harmonic_factors(tsub, nh, tc, ts)
+                        a = m / dt
+                        for k in range(N):
+                            hvr[k] = -xsr[k] * a
+                            hvi[k] = -xsi[k] * a
+                            har[k] = a * hvr[k] - vsr[k] * a
+                            hai[k] = a * hvi[k] - vsi[k] * a
+                            ths[k] = thsub[k]
+                        code, its, Fx, Fz = _newton(
+                            N, h, ths, a, hvr, hvi, har, hai, tsub, tc, ts, nh, z0, dz, nz, ucos,
+                            usin, wcos, wsin, ramp, dramp, cD, cF, cAM, cFK, mI, B, L, zbed, kbed,
+                            newton_tol, max_newton, xr, xi, cth, sth, vr, vi, accr, acci, fr, fi,
+                            nur, tur, fhr, fhi, ufr, ufi, Dr, Di, nar, utr, Kb, Gr, Gi, A, Bt, T, R,
+                            y, alpha, betar, betai, gamma)
+                        total_newton += its
+                        if code != 0:
+                            good = False
+                            break
+                        _positions(ths, N, h, xsr, xsi, cth, sth)
+                        for k in range(N):
+                            thsub[k] = ths[k]
+                            vsr[k] = a * xsr[k] + hvr[k]
+                            vsi[k] = a * xsi[k] + hvi[k]
+                    if good:
+                        done = True
+                        substeps += m
+                        break
+                if not done:
+                    if code == 2:
+                        return DIVERGED, cycle, step, total_newton, max_used, substeps
+                    return NEWTON_FAILED, cycle, step, total_newton, max_used, substeps
             a2 = a * a
-            converged = False
-            for it in range(max_newton):
-                _positions(ths, N, h, xr, xi, cth, sth)
-                for k in range(N):
-                    vr[k] = a * xr[k] + hvr[k]
-                    vi[k] = a * xi[k] + hvi[k]
-                    accr[k] = a2 * xr[k] + har[k]
-                    acci[k] = a2 * xi[k] + hai[k]
-                _forces(N, h, ths, cth, sth, xr, xi, vr, vi, accr, acci, t, tc, ts, nh, z0, dz,
-                        nz, ucos, usin, wcos, wsin, ramp, dramp, cD, cF, cAM, cFK, mI, B, L,
-                        fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di, nar, utr)
-                Fx, Fz = _tip_cumulative(N, h, fr, fi, Gr, Gi)
-                ih2 = 1.0 / (h * h)
-                for k in range(N):
-                    c = cth[k]
-                    s = sth[k]
-                    V = Gr[k] * c - Gi[k] * s
-                    T[k] = Gr[k] * s + Gi[k] * c
-                    tm = -ths[0] if k == 0 else ths[k - 1]
-                    tp = ths[N - 1] if k == N - 1 else ths[k + 1]
-                    R[k] = (tp - 2.0 * ths[k] + tm) * ih2 + V
-                    A[k] = 2.0 * cD * abs(nur[k]) * L * a + cAM * L * a2 + mI * a2
-                    Bt[k] = 2.0 * cF * abs(tur[k]) * L * a + mI * a2
-                _sweep(N, h, cth, sth, A, Bt, Dr, Di, T, R, y, alpha, betar, betai, gamma)
-                ymax = 0.0
-                for k in range(N):
-                    ths[k] += y[k]
-                    ay = abs(y[k])
-                    if ay > ymax:
-                        ymax = ay
-                total_newton += 1
-                if it + 1 > max_used:
-                    max_used = it + 1
-                if not (ymax < 1e3):  # NaN or blow-up
-                    return DIVERGED, cycle, step, total_newton, max_used
-                if ymax < newton_tol:
-                    converged = True
-                    break
-            if not converged:
-                return NEWTON_FAILED, cycle, step, total_newton, max_used
             # accept the step. Positions (the BDF history) are recomputed exactly from the final
             # angles; forces and diagnostics are those of the last iterate, which differs from
             # the final one by less than newton_tol -- a second force evaluation buys nothing.
@@ -457,6 +566,9 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                 th_old[k] = theta[k]
                 theta[k] = ths[k]
             tipr, tipi = _positions(theta, N, h, xr, xi, cth, sth)
+            for k in range(N):
+                if xi[k] < zbed - BED_TOLERANCE:
+                    return THROUGH_BED, cycle, step, total_newton, max_used, substeps
             for k in range(N):
                 vr[k] = a * xr[k] + hvr[k]
                 vi[k] = a * xi[k] + hvi[k]
@@ -472,7 +584,7 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                 v1r[k] = vr[k]
                 v1i[k] = vi[k]
             if not (abs(Fx) < 1e300 and abs(tipr) < 1e300):
-                return DIVERGED, cycle, step, total_newton, max_used
+                return DIVERGED, cycle, step, total_newton, max_used, substeps
             # diagnostics for this step
             power = 0.0
             fdrag = 0.0
@@ -532,7 +644,7 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                 d1 = True
                 d2 = True
             if d1 and d2:
-                return OK, cycle + 1, step, total_newton, max_used
+                return OK, cycle + 1, step, total_newton, max_used, substeps
         prev_rms = rms
         prev_exc = exc
-    return CYCLE_CAP, max_cycles, step, total_newton, max_used
+    return CYCLE_CAP, max_cycles, step, total_newton, max_used, substeps

@@ -139,7 +139,7 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
           n=DEFAULT_N, steps_per_period=DEFAULT_STEPS, forcing=None, tol=DEFAULT_TOL,
           max_cycles=DEFAULT_MAX_CYCLES, ramp_cycles=1, newton_tol=DEFAULT_NEWTON_TOL,
           max_newton=DEFAULT_MAX_NEWTON, theta0=None, still_water=False, adapt=True,
-          max_seconds=None) -> BladeResult:
+          max_seconds=None, bed_gap=0.0) -> BladeResult:
     """Solve the Luhar & Nepf (2016) dynamic blade model to a periodic steady state.
 
     Parameters
@@ -183,6 +183,9 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
         (up to three times) before raising :class:`DivergenceError`.
     max_seconds : float, optional
         Wall-time guard: a run that would exceed it stops with ``converged = False``.
+    bed_gap : float
+        Height of the blade base above the bed, over blade length (default 0: the blade grows
+        from the bed). The bed is a stiff penalty surface; a blade pushed over lies on it.
 
     Returns
     -------
@@ -193,6 +196,8 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
     steps_per_period = int(steps_per_period)
     if n < 4:
         raise ValueError(f"n = {n}: need at least 4 segments")
+    if not (np.isfinite(bed_gap) and bed_gap >= 0):
+        raise ValueError(f"bed_gap = {bed_gap!r}: must be >= 0 (height of the base above the bed / l)")
     if steps_per_period < 8:
         raise ValueError(f"steps_per_period = {steps_per_period}: need at least 8")
     require_positive("tol", tol)
@@ -207,23 +212,26 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
     params = dict(Ca=Ca, B=B, KC=KC, L=L, S=S, rho_ratio=rho_ratio, CD=cd, CM=cm, CF=cf,
                   coefficient_models=describe_models(CD, CM, CF), n=n,
                   steps_per_period_requested=steps_per_period, tol=tol, max_cycles=int(max_cycles),
-                  ramp_cycles=float(ramp_cycles))
+                  ramp_cycles=float(ramp_cycles), bed_gap=float(bed_gap))
     steps = steps_per_period
     refinements = 0
     t_start = time.perf_counter()
     while True:
         out = _run(n, steps, int(max_cycles), float(ramp_cycles), tol, newton_tol, int(max_newton),
                    Ca, B, KC, L, S, rho_ratio, cd, cm, cf, forcing, th0, still_water,
-                   max_seconds, t_start)
+                   max_seconds, t_start, bed_gap)
         status, cycles, fail_step = out[0], out[1], out[2]
-        if status in (K.DIVERGED, K.NEWTON_FAILED) and adapt and refinements < MAX_REFINEMENTS:
+        if status in (K.DIVERGED, K.NEWTON_FAILED, K.THROUGH_BED) and adapt \
+                and refinements < MAX_REFINEMENTS:
             steps *= 2
             refinements += 1
             continue
         break
     seconds = time.perf_counter() - t_start
-    if status in (K.DIVERGED, K.NEWTON_FAILED):
-        why = "diverged" if status == K.DIVERGED else "nonlinear iteration did not converge"
+    if status in (K.DIVERGED, K.NEWTON_FAILED, K.THROUGH_BED):
+        why = {K.DIVERGED: "diverged", K.NEWTON_FAILED: "nonlinear iteration did not converge",
+               K.THROUGH_BED: "let the blade pass through the bed (a whipping tip the time step "
+                              "cannot follow)"}[status]
         t_fail = fail_step * 2 * math.pi / steps
         raise DivergenceError(
             f"blade solver {why} at t = {t_fail / (2 * math.pi):.3f} periods (cycle {cycles + 1}) "
@@ -235,7 +243,7 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
 
 
 def _run(n, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton, Ca, B, KC, L, S,
-         rho_ratio, cd, cm, cf, forcing, th0, still_water, max_seconds, t_start):
+         rho_ratio, cd, cm, cf, forcing, th0, still_water, max_seconds, t_start, bed_gap):
     rec = np.zeros((steps, K.NREC))
     th = np.zeros((steps, n))
     xr = np.zeros((steps, n))
@@ -248,16 +256,17 @@ def _run(n, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton, Ca, B, 
     if max_seconds is not None:
         # wall-time guard in steps: calibrated from a conservative per-segment-step cost
         cap = max(1, int(float(max_seconds) / (n * 2.0e-7)))
-    status, cycles, fail_step, newton_total, newton_max = K.run_blade(
+    status, cycles, fail_step, newton_total, newton_max, substeps = K.run_blade(
         n, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
         Ca, B, KC, L, S, rho_ratio, cd, cm, cf,
         float(z[0]), dz, int(z.size), forcing.u_cos, forcing.u_sin, forcing.w_cos, forcing.w_sin,
-        th0, bool(still_water), rec, th, xr, xi, ten, cyc, cap)
-    return status, cycles, fail_step, newton_total, newton_max, rec, th, xr, xi, ten, cyc
+        th0, bool(still_water), -float(bed_gap), rec, th, xr, xi, ten, cyc, cap)
+    return (status, cycles, fail_step, newton_total, newton_max, rec, th, xr, xi, ten, cyc,
+            substeps)
 
 
 def _result(out, params, forcing, n, steps, refinements, seconds, status, still_water):
-    _, cycles, fail_step, newton_total, newton_max, rec, th, xr, xi, ten, cyc = out
+    _, cycles, fail_step, newton_total, newton_max, rec, th, xr, xi, ten, cyc, substeps = out
     converged = status == K.OK
     if status == K.CYCLE_CAP and not still_water:
         warnings.warn(f"blade solver hit the cycle cap ({cycles} cycles) before reaching a "
@@ -302,6 +311,7 @@ def _result(out, params, forcing, n, steps, refinements, seconds, status, still_
         "refinements": int(refinements),
         "newton_iterations_mean": float(newton_total) / max(1, fail_step),
         "newton_iterations_max": int(newton_max),
+        "substeps": int(substeps),
     }
     if still_water:
         for k in ("le_rms", "le_max", "le_dissipation"):

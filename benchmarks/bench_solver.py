@@ -1,0 +1,328 @@
+"""Blade-solver benchmark (issue 2): the paper's 20 cm HDPE blade in the T = 2 s, a = 4 cm waves.
+
+Case: Ca = 36, B = 0.15, KC = 20.6, L = 3.03, S = 0.02, rho_ratio = 0.95 (Luhar & Nepf 2016,
+Table 1), sinusoidal forcing, from rest to the periodic state (default tol = 1e-4), at N = 512
+segments and 120 steps per period (the paper's resolution; target <= 30 ms) and at the default
+N = 128.
+
+What is measured
+----------------
+* compile time: the first call in a fresh Python process, twice --
+  (a) numba cache *cleared* (``NUMBA_CACHE_DIR`` pointed at an empty temporary directory, so
+      nothing under ``blade/__pycache__`` is touched): full JIT compilation;
+  (b) numba cache *warm* (the normal on-disk cache): the cost of loading the cached machine code.
+  Compile (load) time = first call - median of the following calls in the same process.
+* run time: median (and min / max) of ``--runs`` calls (default 7) after a warm-up call, both the
+  solver's own ``summary['seconds']`` and the wall time around ``blade.solve`` (which includes
+  building the result object).
+* where the time goes: the per-Newton-iteration kernels (positions, forces, tip integral, the
+  O(N) sweep) timed in isolation at N = 512 from a realistic state.
+
+Run:  python benchmarks/bench_solver.py            (about 1 minute)
+      python benchmarks/bench_solver.py --runs 11 --skip-compile
+"""
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import os
+import platform
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+CASE = dict(Ca=36.0, B=0.15, KC=20.6, L=3.03, S=0.02, rho_ratio=0.95)
+TARGET_MS = 30.0
+
+
+# --------------------------------------------------------------------------- machine / code id
+def machine():
+    model = platform.processor() or "?"
+    try:
+        for line in subprocess.run(["lscpu"], capture_output=True, text=True,
+                                   timeout=10).stdout.splitlines():
+            if line.lower().startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+    except (OSError, subprocess.SubprocessError):
+        pass
+    return dict(nproc=os.cpu_count(), cpu=model, python=platform.python_version(),
+                load=os.getloadavg())
+
+
+def code_version():
+    h = hashlib.sha256()
+    for name in ("_kernel.py", "solver.py"):
+        h.update((ROOT / "blade" / name).read_bytes())
+    try:  # read-only git queries
+        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT,
+                                capture_output=True, text=True, timeout=10).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--", "blade/_kernel.py",
+                                "blade/solver.py"], cwd=ROOT, capture_output=True, text=True,
+                               timeout=10).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        commit, dirty = "?", ""
+    return f"{commit or '?'}{' + uncommitted changes' if dirty else ''}, " \
+           f"blade/_kernel.py+solver.py sha256 {h.hexdigest()[:12]}"
+
+
+# --------------------------------------------------------------------------- compile time
+_CHILD = r"""
+import json, sys, time
+t0 = time.perf_counter()
+from blade.solver import solve
+t1 = time.perf_counter()
+case = json.loads(sys.argv[1]); n = int(sys.argv[2])
+t2 = time.perf_counter(); solve(**case, n=n); t3 = time.perf_counter()
+later = []
+for _ in range(3):
+    a = time.perf_counter(); solve(**case, n=n); later.append(time.perf_counter() - a)
+later.sort()
+print(json.dumps(dict(import_s=t1 - t0, first_s=t3 - t2, later_s=later[1])))
+"""
+
+
+def compile_time(n, cold):
+    env = dict(os.environ)
+    env["PYTHONPATH"] = str(ROOT) + os.pathsep + env.get("PYTHONPATH", "")
+    with tempfile.TemporaryDirectory(prefix="numba_cold_") as tmp:
+        if cold:
+            env["NUMBA_CACHE_DIR"] = tmp
+        out = subprocess.run([sys.executable, "-c", _CHILD, json.dumps(CASE), str(n)], env=env,
+                             capture_output=True, text=True, timeout=600)
+    if out.returncode != 0:
+        raise RuntimeError(out.stderr[-2000:])
+    d = json.loads(out.stdout.strip().splitlines()[-1])
+    d["compile_s"] = d["first_s"] - d["later_s"]
+    return d
+
+
+# --------------------------------------------------------------------------- run time
+def run_times(n, steps, runs):
+    from blade.solver import solve
+    solve(**CASE, n=n, steps_per_period=steps)  # warm-up (compile / cache load)
+    inner, outer, last = [], [], None
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        r = solve(**CASE, n=n, steps_per_period=steps)
+        outer.append(time.perf_counter() - t0)
+        inner.append(r.summary["seconds"])
+        last = r
+    s = last.summary
+    iters = s["newton_iterations_mean"] * s["cycles"] * s["steps_per_period"]
+    return dict(n=n, steps=s["steps_per_period"], runs=runs,
+                median_ms=1e3 * statistics.median(inner), min_ms=1e3 * min(inner),
+                max_ms=1e3 * max(inner), wall_median_ms=1e3 * statistics.median(outer),
+                cycles=s["cycles"], converged=s["converged"], refinements=s["refinements"],
+                newton_mean=s["newton_iterations_mean"], newton_max=s["newton_iterations_max"],
+                ns_per_segment_iteration=1e9 * statistics.median(inner) / (iters * n),
+                le_rms=s["le_rms"], le_dissipation=s["le_dissipation"],
+                tip_excursion=s["tip_excursion"])
+
+
+# --------------------------------------------------------------------------- breakdown
+_BENCH_SRC = """
+def bench(which, reps, N, theta, ucos, usin, wcos, wsin, cD, cF, cAM, cFK, mI, L, a):
+    h = 1.0 / N
+    cth = np.zeros(N)
+    sth = np.zeros(N)
+    xr = np.zeros(N)
+    xi = np.zeros(N)
+    vr = np.zeros(N)
+    vi = np.zeros(N)
+    accr = np.zeros(N)
+    acci = np.zeros(N)
+    fr = np.zeros(N)
+    fi = np.zeros(N)
+    nur = np.zeros(N)
+    tur = np.zeros(N)
+    fhr = np.zeros(N)
+    fhi = np.zeros(N)
+    ufr = np.zeros(N)
+    ufi = np.zeros(N)
+    Gr = np.zeros(N)
+    Gi = np.zeros(N)
+    Dr = np.zeros(N)
+    Di = np.zeros(N)
+    nar = np.zeros(N)
+    utr = np.zeros(N)
+    A = np.zeros(N)
+    Bt = np.zeros(N)
+    T = np.zeros(N)
+    R = np.zeros(N)
+    Kb = np.zeros(N)
+    y = np.zeros(N)
+    alpha = np.zeros(N)
+    betar = np.zeros(N)
+    betai = np.zeros(N)
+    gamma = np.zeros(N)
+    tc = np.ones(2)
+    ts = np.zeros(2)
+    t = 1.0
+    nh = 1
+    z0 = 0.0
+    dz = 1.0
+    nz = 1
+    ramp = 1.0
+    dramp = 0.0
+    B = 0.15
+    zbed = 0.0
+    kbed = 100.0
+    K._positions(theta, N, h, xr, xi, cth, sth)
+    for k in range(N):
+        vr[k] = 0.1 * xr[k]
+        vi[k] = 0.1 * xi[k]
+    K._forces(FORCES_ARGS)
+    K._tip_cumulative(N, h, fr, fi, Gr, Gi)
+    acc = 0.0
+    for _ in range(reps):
+        if which == 0:
+            acc += K._positions(theta, N, h, xr, xi, cth, sth)[0]
+        elif which == 1:
+            K._forces(FORCES_ARGS)
+            acc += fr[0]
+        elif which == 2:
+            acc += K._tip_cumulative(N, h, fr, fi, Gr, Gi)[0]
+        elif which == 3:
+            for k in range(N):
+                c = cth[k]
+                s = sth[k]
+                T[k] = Gr[k] * s + Gi[k] * c
+                R[k] = 1e-3 + Gr[k] * c - Gi[k] * s
+                A[k] = 2.0 * cD * abs(nur[k]) * L * a + cAM * L * a * a + mI * a * a
+                Bt[k] = 2.0 * cF * abs(tur[k]) * L * a + mI * a * a
+            acc += A[0]
+        else:
+            K._sweep(SWEEP_ARGS)
+            acc += y[N - 1]
+    return acc
+"""
+
+
+def breakdown(n=512, reps=2000):
+    """Time the per-Newton-iteration kernels in isolation (a state from a solved blade).
+
+    The kernels are called from a small numba loop generated from their current signatures, so
+    the breakdown follows the kernel as it evolves (it is skipped if a signature has an argument
+    this script does not know)."""
+    import inspect
+    import math
+
+    import numpy as np
+    from numba import njit
+
+    from blade import _kernel as K
+    from blade.coefficients import resolve_coefficients
+    from blade.forcing import sinusoid
+    from blade.solver import solve
+
+    known = set(re.findall(r"^    (\w+) = ", _BENCH_SRC, re.M)) | {
+        "N", "h", "theta", "ucos", "usin", "wcos", "wsin", "cD", "cF", "cAM", "cFK", "mI", "L",
+        "cth", "sth", "xr", "xi", "vr", "vi", "accr", "acci", "fr", "fi", "nur", "tur", "fhr",
+        "fhi", "ufr", "ufi", "Gr", "Gi", "Dr", "Di", "nar", "utr", "A", "Bt", "T", "R", "Kb"}
+    args = {}
+    for fn in ("_forces", "_sweep"):
+        names = list(inspect.signature(getattr(K, fn).py_func).parameters)
+        unknown = [x for x in names if x not in known]
+        if unknown:
+            raise RuntimeError(f"K.{fn} has arguments this benchmark does not know: {unknown}")
+        args[fn] = ", ".join(names)
+    src = _BENCH_SRC.replace("FORCES_ARGS", args["_forces"]).replace("SWEEP_ARGS", args["_sweep"])
+    ns = {"np": np, "K": K}
+    exec(src, ns)
+    bench = njit(ns["bench"])
+
+    r = solve(**CASE, n=n)
+    theta = r.theta[r.theta.shape[0] // 3].copy()
+    cd, cm, cf = resolve_coefficients(CASE["KC"], None, None, 0.1)
+    f = sinusoid()
+    Ca, L, KC, S = CASE["Ca"], CASE["L"], CASE["KC"], CASE["S"]
+    coef = (0.5 * cd * Ca, 0.5 * cf * Ca, 0.5 * math.pi ** 2 * cm * Ca / KC,
+            2 * math.pi * Ca * S / KC, 2 * math.pi * Ca * S / KC * CASE["rho_ratio"] * L, L,
+            1.5 / (2 * math.pi / 120))
+    names = ["positions (cos/sin, cumulative sum)", "forces (flow, drag, Jacobian)",
+             "tip cumulative integral", "residual + Jacobian diagonals", "O(N) sweep (2 passes)"]
+    out = []
+    for w, name in enumerate(names):
+        bench(w, 2, n, theta, f.u_cos, f.u_sin, f.w_cos, f.w_sin, *coef)  # compile
+        ts_ = []
+        for _ in range(5):
+            t0 = time.perf_counter()
+            bench(w, reps, n, theta, f.u_cos, f.u_sin, f.w_cos, f.w_sin, *coef)
+            ts_.append(time.perf_counter() - t0)
+        out.append((name, 1e9 * statistics.median(ts_) / (reps * n)))
+    return out
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--runs", type=int, default=7, help="timed runs per resolution (>= 5)")
+    ap.add_argument("--skip-compile", action="store_true", help="skip the fresh-process runs")
+    ap.add_argument("--skip-breakdown", action="store_true")
+    ap.add_argument("--json", help="also write the results to this JSON file")
+    args = ap.parse_args(argv)
+    runs = max(5, args.runs)
+    m = machine()
+    print("Blade solver benchmark: 20 cm HDPE blade, T = 2 s, a = 4 cm "
+          "(Ca=36, B=0.15, KC=20.6, L=3.03, S=0.02, rho_ratio=0.95), sinusoidal forcing")
+    print(f"machine: nproc={m['nproc']}, CPU {m['cpu']}, python {m['python']}, "
+          f"load average {m['load'][0]:.2f} / {m['load'][1]:.2f} / {m['load'][2]:.2f}")
+    print(f"code: {code_version()}")
+    res = {"machine": m, "code": code_version()}
+
+    if not args.skip_compile:
+        print("\nFirst call in a fresh process (N=512, 120 steps/period):")
+        print(f"{'numba cache':<34}{'import [s]':>11}{'first call [s]':>16}"
+              f"{'later call [s]':>16}{'compile/load [s]':>18}")
+        res["compile"] = {}
+        for cold, label in ((True, "cleared (empty NUMBA_CACHE_DIR)"),
+                            (False, "warm (on-disk cache)")):
+            d = compile_time(512, cold)
+            res["compile"]["cold" if cold else "warm"] = d
+            print(f"{label:<34}{d['import_s']:>11.2f}{d['first_s']:>16.2f}{d['later_s']:>16.3f}"
+                  f"{d['compile_s']:>18.2f}")
+
+    print(f"\nRun time after compilation (median of {runs} runs, one core, to periodic state "
+          "at tol=1e-4):")
+    hdr = (f"{'N':>5}{'steps/T':>8}{'median ms':>11}{'min ms':>9}{'max ms':>9}{'wall ms':>9}"
+           f"{'cycles':>7}{'Newton/step':>12}{'max':>5}{'ns/(seg*it)':>12}{'target':>8}"
+           f"{'le_rms':>9}{'le_diss':>9}{'tip_exc':>9}")
+    print(hdr)
+    res["runs"] = []
+    for n in (512, 128):
+        d = run_times(n, 120, runs)
+        res["runs"].append(d)
+        tgt = f"{'yes' if d['median_ms'] <= TARGET_MS else 'NO'}" if n == 512 else "-"
+        print(f"{d['n']:>5}{d['steps']:>8}{d['median_ms']:>11.1f}{d['min_ms']:>9.1f}"
+              f"{d['max_ms']:>9.1f}{d['wall_median_ms']:>9.1f}{d['cycles']:>7}"
+              f"{d['newton_mean']:>12.3f}{d['newton_max']:>5}{d['ns_per_segment_iteration']:>12.1f}"
+              f"{tgt:>8}{d['le_rms']:>9.4f}{d['le_dissipation']:>9.4f}{d['tip_excursion']:>9.4f}")
+    print(f"(target: <= {TARGET_MS:.0f} ms at N=512 after compilation; 'wall' includes building "
+          "the result object)")
+
+    if not args.skip_breakdown:
+        try:
+            bd = breakdown()
+        except Exception as e:  # the kernel signatures may change; the breakdown is optional
+            print(f"\n(kernel breakdown unavailable: {type(e).__name__}: {e})")
+        else:
+            res["breakdown_ns_per_segment"] = bd
+            tot = sum(v for _, v in bd)
+            print("\nPer Newton iteration, N=512, isolated kernels (ns per segment):")
+            for name, v in bd:
+                print(f"  {name:<40}{v:>7.1f}  ({100 * v / tot:4.1f} %)")
+            print(f"  {'sum':<40}{tot:>7.1f}   (the full solve above also pays the per-step "
+                  "predictor, BDF history and diagnostics)")
+    if args.json:
+        Path(args.json).write_text(json.dumps(res, indent=1, default=float))
+
+
+if __name__ == "__main__":
+    main()

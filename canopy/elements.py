@@ -1,0 +1,230 @@
+"""Wave-dependent coefficients of vegetation components: the effective length ``l_e/l`` of a
+flexible blade (from the blade tables) and drag coefficients (Graham's flat-plate law, a cylinder
+value, or a published bulk law), evaluated from the local wave field along the transect.
+
+The blade layer is reached only through its public API and imported lazily, so that rigid/bulk
+scenes never touch it:
+
+* ``blade.effective_length(Ca, B, L, KC, kind="dissipation", return_extrapolated=True)``
+* ``blade.dimensionless_groups(...)`` -- scalar; :func:`blade_groups` is its vectorised twin and
+  the tests hold them equal.
+* ``blade.coefficients.drag_coefficient_graham(KC)``
+
+Velocity scale (Luhar & Nepf 2016 §2.4: the horizontal orbital velocity amplitude at the blade
+base, ``z = base``):
+
+* ``mode = "representative"`` (default): the regular wave of height ``Hrms`` (or ``Hs``) and
+  period ``Tp`` of the local spectrum, ``U = (H/2) omega cosh(k z_b) / sinh(k h)``;
+  for regular waves the local ``H`` and ``T``.
+* ``mode = "per-frequency"``: ``U = sqrt(2) sigma_u(z_b)`` (the amplitude of a sinusoid with the
+  local rms velocity of the whole spectrum) and the period ``T = 1/f`` of each component, so
+  ``Ca`` is common to all frequencies while ``KC = U/(f b)`` and ``L = 2 pi f l / U`` vary.
+"""
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import CanopyInputWarning
+from .waves import orbital_velocity_amplitude, peak_period
+
+#: default drag coefficient of a cylinder (stem) for the effective-length method; override with
+#: ``drag.cd``. Near the steady-flow value of a circular cylinder at Re ~ 1e3-1e5.
+CD_CYLINDER_DEFAULT = 1.0
+#: floor on the velocity used in the dimensionless groups [m s-1]: where waves have been
+#: dissipated to nothing the groups stay finite (the dissipation there is nil anyway)
+U_FLOOR = 1e-9
+
+
+@dataclass
+class Coefficients:
+    """Coefficients of one component at the nodes where it is present.
+
+    Arrays have shape ``(nx,)`` (representative) or ``(nx, nf)`` (per frequency); entries at nodes
+    where the component is absent are NaN."""
+
+    le_l: np.ndarray
+    cd: np.ndarray
+    velocity: np.ndarray
+    Ca: np.ndarray | None = None
+    KC: np.ndarray | None = None
+    L: np.ndarray | None = None
+    B: float | None = None
+    Re: np.ndarray | None = None
+    extrapolated: np.ndarray | None = None
+    per_frequency: bool = False
+
+
+def blade_groups(comp, velocity, period, rho=1025.0, g=9.81):
+    """Vectorised :func:`blade.dimensionless_groups` for a component (broadcast over
+    ``velocity`` [m s-1] and ``period`` [s]).
+
+    ``Ca = rho b U^2 l^3 / EI``, ``B = (rho - rho_v) g b d l^3 / EI``, ``KC = U T / b``,
+    ``L = l omega / U``; for a cylinder ``I = pi D^4/64`` and ``d = pi D / 4`` so that ``b d`` is
+    the cross-section area in ``B``.
+    """
+    U = np.maximum(np.asarray(velocity, float), U_FLOOR)
+    T = np.asarray(period, float)
+    l, b = comp.height, comp.width
+    EI = comp.rigidity
+    d = comp.buoyancy_thickness
+    Ca = rho * b * U**2 * l**3 / EI
+    B = (rho - comp.material_density) * g * b * d * l**3 / EI
+    KC = U * T / b
+    L = l * (2 * np.pi / T) / U
+    return {"Ca": Ca, "B": float(B), "KC": KC, "L": L, "S": d / b,
+            "rho_ratio": comp.material_density / rho}
+
+
+def check_against_blade(comp, velocity, period, rho=1025.0, g=9.81):
+    """Evaluate ``blade.dimensionless_groups`` for one condition (its validation gives clear
+    messages) and return the groups; used once per component before the run."""
+    import blade
+
+    I = comp.second_moment
+    E = comp.rigidity / I
+    return blade.dimensionless_groups(length=comp.height, width=comp.width,
+                                      thickness=comp.buoyancy_thickness, youngs_modulus=E,
+                                      density=comp.material_density, period=float(period),
+                                      velocity=max(float(velocity), U_FLOOR), second_moment=I,
+                                      rho=rho, g=g)
+
+
+def _w_base(k, depth, z):
+    """``cosh^2(k z) / sinh^2(k h)`` (overflow-free), broadcast."""
+    e2 = np.exp(-2.0 * k * depth)
+    return (np.exp(2.0 * k * (z - depth)) + np.exp(-2.0 * k * (z + depth)) + 2.0 * e2) \
+        / (-np.expm1(-2.0 * k * depth)) ** 2
+
+
+def representative_wave(E, freq, wf, monochromatic, measure="hrms"):
+    """Height [m] and period [s] of the representative regular wave at every node.
+
+    ``E`` has shape ``(nx, nf)``. Regular waves: ``H = sqrt(8 E)``, ``T = 1/f``. Spectra:
+    ``H = Hrms = sqrt(8 m0)`` (or ``Hs = 4 sqrt(m0)``) and ``T = Tp`` (parabolic peak)."""
+    m0 = E @ wf
+    if monochromatic:
+        return np.sqrt(8.0 * m0), np.full(m0.shape, 1.0 / freq[0])
+    H = np.sqrt(8.0 * m0) if measure == "hrms" else 4.0 * np.sqrt(m0)
+    return H, np.asarray(peak_period(E, freq, axis=-1), float)
+
+
+def velocities(comp, E, plan, nodes):
+    """Velocity scale and period(s) at the nodes ``nodes`` (index array) for ``comp``.
+
+    Returns ``(U, T, per_frequency)``: ``U`` (n,), ``T`` (n,) or (nf,)."""
+    depth = plan.depth[nodes]
+    Ei = E[nodes]
+    per_freq = (comp.drag == "effective-length" and comp.mode == "per-frequency"
+                and not plan.monochromatic)
+    if per_freq:
+        sigma = 2 * np.pi * plan.freq
+        w = _w_base(plan.k[nodes], depth[:, None], comp.base)
+        su = np.sqrt((Ei * w * sigma**2) @ plan.weights)
+        return math.sqrt(2.0) * su, 1.0 / plan.freq, True
+    H, T = representative_wave(Ei, plan.freq, plan.weights, plan.monochromatic,
+                               comp.height_measure)
+    z = comp.base
+    if comp.drag == "bulk":  # laws: velocity at the top of the element (Mendez & Losada 2004)
+        z = np.minimum(comp.base + comp.height, depth)
+    U = orbital_velocity_amplitude(np.maximum(H, 0.0), T, depth, z, plan.g)
+    return np.asarray(U, float), T, False
+
+
+def _call_effective_length(comp, Ca, B, L, KC):
+    import blade
+
+    fn = blade.effective_length
+    shape = np.broadcast(Ca, L, KC).shape
+    Bv = np.full(shape, B)
+    out = fn(Ca, Bv, L, KC, kind="dissipation", return_extrapolated=True)
+    if isinstance(out, tuple):
+        vals, mask = out
+    else:  # tolerate an implementation without the mask
+        vals, mask = out, np.zeros(shape, bool)
+    vals = np.broadcast_to(np.asarray(vals, float), shape).copy()
+    mask = np.broadcast_to(np.asarray(mask, bool), shape).copy()
+    bad = ~np.isfinite(vals) | (vals < 0)
+    if np.any(bad):
+        j = np.flatnonzero(bad.ravel())[0]
+        raise RuntimeError(
+            f"blade.effective_length returned {vals.ravel()[j]!r} for component {comp.name!r} at "
+            f"Ca = {np.ravel(np.broadcast_to(Ca, shape))[j]:.4g}, B = {B:.4g}, "
+            f"L = {np.ravel(np.broadcast_to(L, shape))[j]:.4g}, "
+            f"KC = {np.ravel(np.broadcast_to(KC, shape))[j]:.4g}: need a finite l_e/l >= 0")
+    return vals, mask
+
+
+def evaluate(comp, E, plan, nodes):
+    """Coefficients of a wave-dependent component at ``nodes`` from the wave field ``E``
+    (shape (nx, nf)). Returns :class:`Coefficients` on the full grid (NaN off the patch)."""
+    nx, nf = E.shape
+    U, T, per_freq = velocities(comp, E, plan, nodes)
+    full = (nx, nf) if per_freq else (nx,)
+
+    def put(values):
+        a = np.full(full, np.nan)
+        a[nodes] = values
+        return a
+
+    if comp.drag == "effective-length":
+        if per_freq:
+            g = blade_groups(comp, U[:, None], T[None, :], plan.rho, plan.g)
+            Ca = np.broadcast_to(g["Ca"], (U.size, nf))
+        else:
+            g = blade_groups(comp, U, T, plan.rho, plan.g)
+            Ca = g["Ca"]
+        le, mask = _call_effective_length(comp, Ca, g["B"], g["L"], g["KC"])
+        if comp.cd is not None:
+            cd = np.full(le.shape, comp.cd)
+        elif comp.cross_section == "flat":
+            from blade.coefficients import drag_coefficient_graham
+            cd = np.asarray(drag_coefficient_graham(g["KC"]), float) * np.ones(le.shape)
+        else:
+            cd = np.full(le.shape, CD_CYLINDER_DEFAULT)
+        return Coefficients(le_l=put(le), cd=put(cd), velocity=_put1(U, nodes, nx),
+                            Ca=put(Ca), KC=put(g["KC"]), L=put(g["L"]), B=g["B"],
+                            extrapolated=put(mask.astype(float)), per_frequency=per_freq)
+
+    # bulk with a published law
+    from . import drag_laws
+
+    Re = U * comp.width / plan.nu
+    KC = U * T / comp.width
+    Q = Re / np.maximum(KC, 1e-12) ** 0.76
+    try:
+        cd = np.asarray(drag_laws.evaluate(comp.law, Re=Re, KC=KC, Q=Q), float)
+    except (KeyError, LookupError) as exc:
+        raise ValueError(f"vegetation component {comp.name!r}: drag.law = {comp.law!r} is not a "
+                         f"known law ({exc}). Fix: use a name from canopy.drag_laws") from exc
+    cd = np.broadcast_to(cd, U.shape)
+    if np.any(~np.isfinite(cd)) or np.any(cd < 0):
+        raise RuntimeError(f"drag law {comp.law!r} gave C_D = {cd.min():.3g}..{cd.max():.3g} for "
+                           f"component {comp.name!r} (Re {Re.min():.3g}-{Re.max():.3g}, KC "
+                           f"{KC.min():.3g}-{KC.max():.3g}): need finite C_D >= 0")
+    le = np.minimum(comp.height, plan.depth[nodes] - comp.base) / comp.height
+    return Coefficients(le_l=put(le), cd=put(cd), velocity=_put1(U, nodes, nx), KC=put(KC),
+                        Re=put(Re), per_frequency=False)
+
+
+def _put1(values, nodes, nx):
+    a = np.full(nx, np.nan)
+    a[nodes] = values
+    return a
+
+
+def warn_extrapolated(comp, coeffs):
+    """One warning per component when some (x, f) points lie outside the blade table."""
+    if coeffs.extrapolated is None:
+        return
+    m = coeffs.extrapolated
+    on = np.isfinite(m)
+    frac = float(np.mean(m[on] > 0.5)) if np.any(on) else 0.0
+    if frac > 0:
+        warnings.warn(f"vegetation component {comp.name!r}: {100 * frac:.1f} % of the points lie "
+                      "outside the blade effective-length table; l_e/l there comes from the "
+                      "table's extrapolation (scaling laws). See variable "
+                      f"le_extrapolated_{comp.name}.", CanopyInputWarning, stacklevel=3)

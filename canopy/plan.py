@@ -1,0 +1,734 @@
+"""A *plan*: everything one transect run needs, validated, holding only the terms the scene needs.
+
+``make_plan`` turns a bathymetry, the incident waves, vegetation components and the physics
+switches into a :class:`Plan`:
+
+* the x grid (uniform spacing ``<= dx`` plus every profile breakpoint and patch edge as a node),
+* depth, wavenumber and group velocity at every node and frequency,
+* the vegetation components (validated; unit slips caught),
+* the vegetation form (Dalrymple for regular waves; Mendez & Losada as in SWAN, or Jacobsen et al.
+  frequency-resolved, for spectra),
+* breaking only when the scene approaches breaking, friction when switched on,
+* a record of which terms are active and why the others are not.
+
+Every input error is a :class:`canopy.errors.ScenarioError` naming the key path (e.g.
+``vegetation[1].youngs_modulus``), the value and the fix; nothing is computed before the whole plan
+is valid.
+"""
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from .errors import MISSING, ScenarioError, warn_input
+from .waves import GRAVITY, Monochromatic, Spectrum, frequency_weights, wavenumber
+
+RHO_SEAWATER = 1025.0
+NU_WATER = 1.0e-6  # m2 s-1, kinematic viscosity near 20 C
+
+VEGETATION_FORMS = ("auto", "dalrymple", "mendez-losada", "jacobsen")
+BREAKING_MODELS = ("battjes-janssen", "thornton-guza")
+FRICTION_MODELS = ("jonswap", "madsen")
+#: relative loss of incident energy flux below which the breaking term is skipped (see make_plan)
+BREAKING_SKIP_THRESHOLD = 1e-7
+
+
+# --------------------------------------------------------------------------------------------
+# inputs
+# --------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Bathymetry:
+    """Still-water depth ``h(x)`` [m], piecewise linear between the points ``(x, depth)``."""
+
+    x: np.ndarray
+    depth: np.ndarray
+    source: str = "points"
+    key: str = "transect"
+
+    def __post_init__(self):
+        x = np.atleast_1d(np.asarray(self.x, dtype=float))
+        d = np.atleast_1d(np.asarray(self.depth, dtype=float))
+        k = self.key
+        if x.size < 2:
+            raise ScenarioError(f"{k}.x", x.tolist(), "need at least two points (start and end)",
+                                "give x = [start, end] and depth = [h_start, h_end]")
+        if d.shape != x.shape:
+            raise ScenarioError(f"{k}.depth", d.tolist(),
+                                f"has {d.size} values for {x.size} x points",
+                                "give one depth per x point")
+        for name, a in (("x", x), ("depth", d)):
+            bad = np.flatnonzero(~np.isfinite(a))
+            if bad.size:
+                raise ScenarioError(f"{k}.{name}[{bad[0]}]", float(a[bad[0]]), "is not a finite number",
+                                    f"give finite values in {self._where()}")
+        dx = np.diff(x)
+        bad = np.flatnonzero(dx <= 0)
+        if bad.size:
+            i = int(bad[0]) + 1
+            raise ScenarioError(f"{k}.x[{i}]", float(x[i]),
+                                f"x must increase strictly (previous point is {x[i-1]:g} m)",
+                                f"sort the points of {self._where()} by x and remove duplicates")
+        bad = np.flatnonzero(d <= 0)
+        if bad.size:
+            i = int(bad[0])
+            raise ScenarioError(f"{k}.depth[{i}]", float(d[i]),
+                                f"depth must be > 0 m everywhere inside the domain (at x = {x[i]:g} m)"
+                                " -- the model has no wetting and drying",
+                                "end the transect where the water is still > 0 m deep, or correct "
+                                "the sign (depth is positive downwards from the still-water level)")
+        object.__setattr__(self, "x", x)
+        object.__setattr__(self, "depth", d)
+
+    def _where(self):
+        return self.source if self.source != "points" else f"{self.key}.x/{self.key}.depth"
+
+    def depth_at(self, x):
+        return np.interp(x, self.x, self.depth)
+
+    @property
+    def start(self):
+        return float(self.x[0])
+
+    @property
+    def end(self):
+        return float(self.x[-1])
+
+
+@dataclass(frozen=True)
+class BreakingModel:
+    """Depth-induced breaking: ``model`` = "battjes-janssen" (``alpha``, ``gamma``) or
+    "thornton-guza" (``B``, ``gamma``, ``weighting``). ``always`` keeps the term even when the
+    scene never approaches breaking."""
+
+    model: str = "battjes-janssen"
+    alpha: float = 1.0
+    gamma: float | None = None
+    B: float = 1.0
+    weighting: str = "power"
+    always: bool = False
+
+    def __post_init__(self):
+        if self.model not in BREAKING_MODELS:
+            raise ScenarioError("physics.breaking.model", self.model, "unknown breaking model",
+                                f"use one of {list(BREAKING_MODELS)}")
+        if self.gamma is None:
+            object.__setattr__(self, "gamma", 0.73 if self.model == "battjes-janssen" else 0.42)
+        for name, lo, hi in (("alpha", 0.0, 10.0), ("gamma", 0.05, 2.0), ("B", 0.0, 10.0)):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and lo < v <= hi):
+                raise ScenarioError(f"physics.breaking.{name}", v, f"valid range is ({lo}, {hi}]",
+                                    "use the defaults (alpha = 1, gamma = 0.73 for Battjes-Janssen)")
+        if self.weighting not in ("power", "bounded"):
+            raise ScenarioError("physics.breaking.weighting", self.weighting, "unknown weighting",
+                                "use 'power' or 'bounded'")
+
+    @property
+    def code(self):
+        if self.model == "battjes-janssen":
+            return 1
+        return 2 if self.weighting == "power" else 3
+
+    def describe(self):
+        if self.model == "battjes-janssen":
+            return f"Battjes & Janssen (1978), alpha = {self.alpha:g}, gamma = {self.gamma:g}"
+        return (f"Thornton & Guza (1983), B = {self.B:g}, gamma = {self.gamma:g}, "
+                f"{self.weighting} weighting")
+
+
+@dataclass(frozen=True)
+class FrictionModel:
+    """Bottom friction: "jonswap" (``cf`` [m2 s-3]) or "madsen" (``roughness`` K_N [m])."""
+
+    model: str = "jonswap"
+    cf: float = 0.038
+    roughness: float = 0.05
+
+    def __post_init__(self):
+        if self.model not in FRICTION_MODELS:
+            raise ScenarioError("physics.friction.model", self.model, "unknown friction model",
+                                f"use one of {list(FRICTION_MODELS)}")
+        if not (math.isfinite(self.cf) and 0 < self.cf < 1.0):
+            raise ScenarioError("physics.friction.cf", self.cf, "valid range is (0, 1) m2/s3",
+                                "0.038 m2/s3 (JONSWAP swell) or 0.067 m2/s3 (wind sea)")
+        if not (math.isfinite(self.roughness) and 0 < self.roughness < 10.0):
+            raise ScenarioError("physics.friction.roughness", self.roughness,
+                                "valid range is (0, 10) m", "SWAN's default K_N is 0.05 m")
+
+    @property
+    def code(self):
+        return 1 if self.model == "jonswap" else 2
+
+    def describe(self):
+        if self.model == "jonswap":
+            return f"JONSWAP, C_b = {self.cf:g} m2 s-3"
+        return f"Madsen et al. (1988), K_N = {self.roughness:g} m"
+
+
+_NAME_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_\-]*$")
+
+
+@dataclass(frozen=True)
+class VegetationComponent:
+    """One vegetation component over one patch (several components over the same x range make a
+    meadow: e.g. rigid sheaths plus flexible blades).
+
+    Attributes (SI)
+    ---------------
+    name : str
+        Identifier, used in output variable names (letters, digits, ``_``, ``-``).
+    x : (float, float)
+        Start and end of the patch [m].
+    density : float
+        Elements per unit bed area ``N`` [m-2].
+    height : float
+        Element (stem or blade) length ``l`` [m].
+    width : float
+        Frontal width ``b`` [m] (the diameter of a cylinder).
+    base : float
+        Height of the element base above the bed [m].
+    thickness : float, optional
+        Blade thickness ``d`` [m] (flat blades).
+    youngs_modulus : float, optional
+        ``E`` [Pa]; or ``flexural_rigidity`` ``EI`` [N m2].
+    material_density : float, optional
+        ``rho_v`` [kg m-3].
+    cross_section : {"flat", "cylinder"}
+        Selects the drag law (Graham's flat-plate law or a cylinder value) and ``I``.
+    drag : {"bulk", "effective-length"}
+        Dissipation method.
+    cd : float, optional
+        Bulk drag coefficient; with ``effective-length`` it overrides the C_D law.
+    law : str, optional
+        Bulk drag law name, looked up in :mod:`canopy.drag_laws`.
+    mode : {"representative", "per-frequency"}
+        Effective length from one representative wave (default) or per frequency.
+    height_measure : {"hrms", "hs"}
+        Representative wave height used with ``mode = "representative"``.
+    """
+
+    name: str
+    x: tuple
+    density: float
+    height: float
+    width: float
+    base: float = 0.0
+    thickness: float | None = None
+    youngs_modulus: float | None = None
+    flexural_rigidity: float | None = None
+    material_density: float | None = None
+    cross_section: str = "flat"
+    drag: str = "bulk"
+    cd: float | None = None
+    law: str | None = None
+    mode: str = "representative"
+    height_measure: str = "hrms"
+
+    # -- derived
+    @property
+    def x_start(self):
+        return float(self.x[0])
+
+    @property
+    def x_end(self):
+        return float(self.x[1])
+
+    @property
+    def dynamic(self):
+        """True when the coefficients depend on the local waves (blade tables or a C_D law)."""
+        return self.drag == "effective-length" or (self.drag == "bulk" and self.law is not None)
+
+    @property
+    def second_moment(self):
+        """``I`` [m4]: ``b d^3 / 12`` (flat) or ``pi D^4 / 64`` (cylinder of diameter ``b``)."""
+        if self.cross_section == "cylinder":
+            return math.pi * self.width**4 / 64.0
+        if self.thickness is None:
+            return None
+        return self.width * self.thickness**3 / 12.0
+
+    @property
+    def rigidity(self):
+        """``EI`` [N m2] from ``flexural_rigidity`` or ``youngs_modulus * I``."""
+        if self.flexural_rigidity is not None:
+            return float(self.flexural_rigidity)
+        if self.youngs_modulus is not None and self.second_moment is not None:
+            return float(self.youngs_modulus) * self.second_moment
+        return None
+
+    @property
+    def buoyancy_thickness(self):
+        """Thickness that makes ``b d`` the cross-section area in the buoyancy group ``B``:
+        ``d`` for a flat blade, ``pi D / 4`` for a cylinder."""
+        if self.cross_section == "cylinder":
+            return math.pi * self.width / 4.0
+        return self.thickness
+
+    def describe(self):
+        if self.drag == "bulk":
+            how = f"bulk C_D = {self.cd:g}" if self.law is None else f"bulk C_D law '{self.law}'"
+        else:
+            how = f"effective length ({self.mode})"
+        return (f"{self.name}: x = [{self.x_start:g}, {self.x_end:g}] m, N = {self.density:g} m-2, "
+                f"l = {self.height:g} m, b = {self.width:g} m, base = {self.base:g} m, "
+                f"{self.cross_section}, {how}")
+
+
+def _num(key, v, lo=None, hi=None, lo_open=True, fix=""):
+    if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)):
+        raise ScenarioError(key, v, "must be a number", fix or "give a number in SI units")
+    v = float(v)
+    if not math.isfinite(v):
+        raise ScenarioError(key, v, "must be finite", fix or "give a finite number")
+    if lo is not None and (v <= lo if lo_open else v < lo):
+        rng = f"{'>' if lo_open else '>='} {lo:g}"
+        raise ScenarioError(key, v, f"must be {rng}", fix)
+    if hi is not None and v > hi:
+        raise ScenarioError(key, v, f"must be <= {hi:g}", fix)
+    return v
+
+
+def validate_component(comp: VegetationComponent, index=None, bathymetry: Bathymetry | None = None):
+    """Check one component; return it with numbers as floats. Errors carry the key path
+    ``vegetation[index].<field>``; suspicious values give a :class:`CanopyInputWarning`."""
+    p = f"vegetation[{index}]." if index is not None else ""
+    if not (isinstance(comp.name, str) and _NAME_RE.match(comp.name)):
+        raise ScenarioError(p + "name", comp.name,
+                            "must start with a letter and hold only letters, digits, '_' or '-'",
+                            "use e.g. name = \"blades\" (it becomes part of output variable names)")
+    try:
+        xs = [float(v) for v in comp.x]
+    except (TypeError, ValueError):
+        raise ScenarioError(p + "x", comp.x, "must be [start, end] in m",
+                            "give x = [start, end]") from None
+    if len(xs) != 2 or not all(math.isfinite(v) for v in xs):
+        raise ScenarioError(p + "x", comp.x, "must be two finite numbers [start, end] in m",
+                            "give x = [start, end]")
+    if xs[1] <= xs[0]:
+        raise ScenarioError(p + "x", comp.x, "end must be greater than start",
+                            "give x = [start, end] with start < end")
+    if bathymetry is not None:
+        L = bathymetry.end - bathymetry.start
+        tol = 1e-9 * max(L, 1.0)
+        if xs[0] < bathymetry.start - tol or xs[1] > bathymetry.end + tol:
+            raise ScenarioError(p + "x", comp.x,
+                                f"the patch lies (partly) outside the transect "
+                                f"[{bathymetry.start:g}, {bathymetry.end:g}] m",
+                                "move the patch inside the transect or extend transect.x")
+        xs = [min(max(xs[0], bathymetry.start), bathymetry.end),
+              min(max(xs[1], bathymetry.start), bathymetry.end)]
+
+    density = _num(p + "density", comp.density, 0.0, fix="elements (stems, blades) per m2 of bed")
+    if density > 1e6:
+        raise ScenarioError(p + "density", density, "more than one element per mm2",
+                            "density is in elements per m2 (not per cm2 or per hectare)")
+    if density > 1e5:
+        warn_input(p + "density", density, "very dense (more than 10 per cm2)",
+                   "check that density is per m2")
+    height = _num(p + "height", comp.height, 0.0, fix="element length in m")
+    if height > 50.0:
+        raise ScenarioError(p + "height", height, "longer than 50 m",
+                            "height is in m: 130 mm is 0.13 m")
+    if height > 5.0:
+        warn_input(p + "height", height, "longer than 5 m", "height is in m (not cm or mm)")
+    width = _num(p + "width", comp.width, 0.0, fix="frontal width of one element in m")
+    if width > 2.0:
+        raise ScenarioError(p + "width", width, "wider than 2 m for one element",
+                            "width is in m: 3 mm is 0.003 m")
+    if width > 0.2:
+        warn_input(p + "width", width, "wider than 20 cm for one element", "width is in m")
+    base = _num(p + "base", comp.base, 0.0, lo_open=False, fix="height of the element base above the bed in m")
+    if bathymetry is not None:
+        xx = np.concatenate([[xs[0], xs[1]],
+                             bathymetry.x[(bathymetry.x > xs[0]) & (bathymetry.x < xs[1])]])
+        hmin = float(np.min(bathymetry.depth_at(xx)))
+        if base >= hmin:
+            raise ScenarioError(p + "base", base,
+                                f"the element base must lie below the water surface (minimum depth "
+                                f"over the patch is {hmin:g} m)",
+                                "lower base or move the patch to deeper water")
+    if comp.cross_section not in ("flat", "cylinder"):
+        raise ScenarioError(p + "cross_section", comp.cross_section, "unknown cross-section",
+                            "use \"flat\" (blades) or \"cylinder\" (stems)")
+    thickness = None
+    if comp.thickness is not None:
+        thickness = _num(p + "thickness", comp.thickness, 0.0, fix="blade thickness in m")
+        if thickness > width and comp.cross_section == "flat":
+            raise ScenarioError(p + "thickness", thickness,
+                                f"thicker than wide (width = {width:g} m); the blade model needs "
+                                "thickness <= width", "swap width and thickness?")
+        if thickness > 0.1:
+            raise ScenarioError(p + "thickness", thickness, "thicker than 10 cm",
+                                "thickness is in m: 0.1 mm is 1e-4 m")
+    E = None
+    if comp.youngs_modulus is not None:
+        E = _num(p + "youngs_modulus", comp.youngs_modulus, 0.0, fix="Young's modulus in Pa")
+        if E < 1e3:
+            raise ScenarioError(p + "youngs_modulus", E,
+                                "far too small for Pa (plant tissue is 1e7-1e10 Pa, silicone "
+                                "mimics ~1e6 Pa): the value looks like GPa or MPa",
+                                f"give it in Pa, e.g. {E:g} GPa = {E * 1e9:.3g} Pa or {E:g} MPa = "
+                                f"{E * 1e6:.3g} Pa")
+        if E < 1e5:
+            warn_input(p + "youngs_modulus", E,
+                       "very soft for a plant or a mimic (< 1e5 Pa); is it in kPa?",
+                       "give Young's modulus in Pa")
+        if E > 1e12:
+            raise ScenarioError(p + "youngs_modulus", E, "stiffer than diamond (> 1e12 Pa)",
+                                "give Young's modulus in Pa (steel is 2e11 Pa)")
+    EI = None
+    if comp.flexural_rigidity is not None:
+        EI = _num(p + "flexural_rigidity", comp.flexural_rigidity, 0.0, fix="EI in N m2")
+        if E is not None:
+            raise ScenarioError(p + "flexural_rigidity", EI,
+                                "given together with youngs_modulus (ambiguous)",
+                                "give either youngs_modulus [Pa] or flexural_rigidity [N m2]")
+        if EI > 1e4:
+            raise ScenarioError(p + "flexural_rigidity", EI, "larger than 1e4 N m2 (a steel pile)",
+                                "flexural_rigidity is E*I in N m2 (eelgrass blades ~1e-7 N m2)")
+    rho_v = None
+    if comp.material_density is not None:
+        rho_v = _num(p + "material_density", comp.material_density, 0.0, fix="kg/m3")
+        if rho_v < 10.0:
+            raise ScenarioError(p + "material_density", rho_v,
+                                "far too small for kg/m3: the value looks like g/cm3",
+                                f"give it in kg/m3: {rho_v:g} g/cm3 = {rho_v * 1000:g} kg/m3")
+        if rho_v > 2.0e4:
+            raise ScenarioError(p + "material_density", rho_v, "denser than any solid (kg/m3)",
+                                "give material_density in kg/m3 (water is 1000)")
+        if rho_v < 100.0 or rho_v > 3000.0:
+            warn_input(p + "material_density", rho_v, "unusual for vegetation or a mimic",
+                       "check material_density is in kg/m3")
+
+    if comp.drag not in ("bulk", "effective-length"):
+        raise ScenarioError(p + "drag.method", comp.drag, "unknown drag method",
+                            "use \"bulk\" (with cd or law) or \"effective-length\"")
+    cd = None
+    if comp.cd is not None:
+        cd = _num(p + "drag.cd", comp.cd, 0.0, lo_open=False, hi=50.0,
+                  fix="a drag coefficient, typically 0.1-5")
+    if comp.drag == "bulk":
+        if (cd is None) == (comp.law is None):
+            raise ScenarioError(p + "drag", {"cd": comp.cd, "law": comp.law},
+                                "the bulk method needs exactly one of cd (constant) or law (name)",
+                                "e.g. drag = { method = \"bulk\", cd = 1.0 }")
+        if comp.law is not None and not (isinstance(comp.law, str) and comp.law):
+            raise ScenarioError(p + "drag.law", comp.law, "must be a law name",
+                                "see canopy.drag_laws for the names")
+    else:
+        if comp.law is not None:
+            raise ScenarioError(p + "drag.law", comp.law,
+                                "a bulk C_D law does not apply to the effective-length method",
+                                "remove law, or use method = \"bulk\"")
+        missing = []
+        if rho_v is None:
+            missing.append("material_density")
+        if E is None and EI is None:
+            missing.append("youngs_modulus (or flexural_rigidity)")
+        if comp.cross_section == "flat" and thickness is None:
+            missing.append("thickness")
+        if missing:
+            raise ScenarioError(p + "drag", "effective-length",
+                                "the effective-length method needs the blade's material: missing "
+                                + ", ".join(missing),
+                                "add " + ", ".join(m.split(" ")[0] for m in missing)
+                                + " to this [[vegetation]] entry (SI units), or use "
+                                  "drag = { method = \"bulk\", cd = ... }")
+        if comp.mode not in ("representative", "per-frequency"):
+            raise ScenarioError(p + "drag.mode", comp.mode, "unknown mode",
+                                "use \"representative\" (default) or \"per-frequency\"")
+        if comp.height_measure not in ("hrms", "hs"):
+            raise ScenarioError(p + "drag.height", comp.height_measure, "unknown wave height measure",
+                                "use \"hrms\" (default) or \"hs\"")
+    return replace(comp, x=(xs[0], xs[1]), density=density, height=height, width=width,
+                   base=base, thickness=thickness, youngs_modulus=E, flexural_rigidity=EI,
+                   material_density=rho_v, cd=cd)
+
+
+# --------------------------------------------------------------------------------------------
+# the plan
+# --------------------------------------------------------------------------------------------
+@dataclass
+class Plan:
+    """A validated run: grid, waves, the active terms and their parameters (see module doc)."""
+
+    x: np.ndarray                     # nodes [m]
+    depth: np.ndarray                 # [m]
+    waves: object                     # Monochromatic or Spectrum
+    freq: np.ndarray                  # [Hz] (one value for monochromatic waves)
+    weights: np.ndarray               # quadrature weights [Hz] (1 for monochromatic)
+    k: np.ndarray                     # (nx, nf) [rad m-1]
+    cg: np.ndarray                    # (nx, nf) [m s-1]
+    components: list
+    vegetation_form: str | None       # "dalrymple" | "mendez-losada" | "jacobsen" | None
+    breaking: BreakingModel | None
+    friction: FrictionModel | None
+    terms: dict                       # term -> (active, note)
+    bathymetry: Bathymetry
+    dx: float
+    rho: float = RHO_SEAWATER
+    nu: float = NU_WATER
+    g: float = GRAVITY
+    theta: float = 0.1
+    nz: int = 33
+    max_substeps: int = 2000
+    tolerance: float = 1e-7
+    max_iterations: int = 60
+    meta: dict = field(default_factory=dict)
+
+    @property
+    def monochromatic(self):
+        return isinstance(self.waves, Monochromatic)
+
+    @property
+    def active_terms(self):
+        return [t for t, (on, _) in self.terms.items() if on]
+
+    def summary(self):
+        lines = [f"transect {self.x[0]:g}-{self.x[-1]:g} m, {self.x.size} nodes (dx <= {self.dx:g} m)",
+                 f"waves: {self._wave_text()}"]
+        for t, (on, note) in self.terms.items():
+            lines.append(f"{t}: {'ACTIVE' if on else 'off'} -- {note}")
+        for c in self.components:
+            lines.append("  " + c.describe())
+        return "\n".join(lines)
+
+    def _wave_text(self):
+        if self.monochromatic:
+            return f"monochromatic H = {self.waves.height:g} m, T = {self.waves.period:g} s"
+        return f"{self.waves.source}, {self.freq.size} frequencies {self.freq[0]:.3g}-{self.freq[-1]:.3g} Hz"
+
+
+def build_grid(bathymetry: Bathymetry, dx, extra_points=()):
+    """Nodes from ``x0`` to ``x1``: uniform spacing ``<= dx`` plus every breakpoint of the profile
+    and every ``extra_points`` (patch edges) as an exact node; uniform nodes closer than
+    ``0.1 dx`` to a breakpoint are dropped."""
+    x0, x1 = bathymetry.start, bathymetry.end
+    n = max(1, int(math.ceil((x1 - x0) / dx - 1e-9)))
+    uni = np.linspace(x0, x1, n + 1)
+    bps = np.unique(np.concatenate([bathymetry.x, np.asarray(list(extra_points), float)]))
+    bps = bps[(bps >= x0) & (bps <= x1)]
+    step = (x1 - x0) / n
+    keep = np.ones(uni.size, bool)
+    if bps.size:
+        idx = np.searchsorted(bps, uni)
+        lo = np.abs(uni - bps[np.clip(idx - 1, 0, bps.size - 1)])
+        hi = np.abs(uni - bps[np.clip(idx, 0, bps.size - 1)])
+        keep = np.minimum(lo, hi) >= 0.1 * step
+    return np.unique(np.concatenate([uni[keep], bps]))
+
+
+def _breaking_loss_bound(brk: BreakingModel, x, depth, E, wf, freq, cg, g):
+    """Relative loss of energy flux the breaking term would cause on the *undissipated* (shoaling
+    only) wave field, ``int D_break / F dx``, and the largest ``Hrms / (gamma h)``.
+
+    Every sink lowers the waves, and the relative breaking rate ``D / F`` grows with ``Hrms``
+    (Battjes-Janssen: ``Q_b Hmax^2 / Hrms^2`` increases with ``Hrms / Hmax`` up to 1;
+    Thornton-Guza: ``Hrms^5``), so this bounds the effect of the term from above while
+    ``Hrms < Hmax``."""
+    from .dissipation import breaking as B
+
+    m0 = E @ wf
+    hrms = np.sqrt(8.0 * m0)
+    fmean = (E @ (wf * freq)) / m0
+    if brk.model == "battjes-janssen":
+        d, _ = B.battjes_janssen_1978(hrms, depth, fmean, brk.alpha, brk.gamma, rho=1.0, g=1.0)
+    else:
+        d = B.thornton_guza_1983(hrms, depth, fmean, brk.B, brk.gamma, brk.weighting, rho=1.0, g=1.0)
+    flux = (E * cg) @ wf
+    rate = d / flux
+    loss = float(np.sum(0.5 * (rate[1:] + rate[:-1]) * np.diff(x)))
+    return loss, float(np.max(hrms / (brk.gamma * depth)))
+
+
+def make_plan(bathymetry: Bathymetry, waves, vegetation=(), breaking=False, friction=False,
+              dx=None, vegetation_form="auto", rho=RHO_SEAWATER, nu=NU_WATER, g=GRAVITY,
+              numerics=None, meta=None):
+    """Validate the inputs and decide the terms; see the module docstring.
+
+    Parameters
+    ----------
+    bathymetry : Bathymetry
+        Depth profile.
+    waves : Monochromatic or Spectrum
+        Incident waves at the first node.
+    vegetation : sequence of VegetationComponent
+        Components (validated here; errors name ``vegetation[i].<field>``).
+    breaking : bool or BreakingModel
+        ``True`` = Battjes & Janssen (alpha = 1, gamma = 0.73).
+    friction : bool or FrictionModel
+        ``True`` = JONSWAP constant 0.038 m2 s-3.
+    dx : float, optional
+        Largest node spacing [m]; default transect length / 500.
+    vegetation_form : {"auto", "dalrymple", "mendez-losada", "jacobsen"}
+        ``auto``: Dalrymple for regular waves; for spectra Jacobsen if any component uses
+        ``mode = "per-frequency"``, else Mendez & Losada as in SWAN.
+    rho, nu, g : float
+        Water density [kg m-3], kinematic viscosity [m2 s-1], gravity [m s-2].
+    numerics : dict, optional
+        ``theta`` (largest ``lambda dx`` per sub-step, 0.1), ``nz`` (heights for the
+        frequency-resolved depth integral, 33), ``max_substeps``, ``tolerance`` and
+        ``max_iterations`` (fixed point of wave-dependent coefficients).
+    """
+    if not isinstance(bathymetry, Bathymetry):
+        raise TypeError("bathymetry must be a canopy.plan.Bathymetry")
+    if not isinstance(waves, (Monochromatic, Spectrum)):
+        raise TypeError("waves must be canopy.waves.Monochromatic or canopy.waves.Spectrum")
+    L = bathymetry.end - bathymetry.start
+    if dx is None:
+        dx = L / 500.0
+    dx = _num("transect.dx", dx, 0.0, fix="node spacing in m")
+    if dx > L:
+        raise ScenarioError("transect.dx", dx, f"larger than the transect length {L:g} m",
+                            "use a spacing of a small fraction of the transect length")
+    if L / dx > 2e6:
+        raise ScenarioError("transect.dx", dx, f"gives {L / dx:.3g} nodes (> 2e6)",
+                            "use a coarser spacing")
+    rho = _num("physics.water_density", rho, 0.0, fix="kg/m3 (1025 sea water, 1000 fresh)")
+    if not (900.0 <= rho <= 1100.0):
+        raise ScenarioError("physics.water_density", rho, "valid range is [900, 1100] kg/m3",
+                            "1025 for sea water, 1000 for fresh water")
+    nu = _num("physics.kinematic_viscosity", nu, 0.0, hi=1e-4, fix="m2/s (1e-6 for water)")
+    if vegetation_form not in VEGETATION_FORMS:
+        raise ScenarioError("physics.vegetation_form", vegetation_form, "unknown vegetation form",
+                            f"use one of {list(VEGETATION_FORMS)}")
+    num = {"theta": 0.1, "nz": 33, "max_substeps": 2000, "tolerance": 1e-7, "max_iterations": 60}
+    for key, val in (numerics or {}).items():
+        if key not in num:
+            raise ScenarioError(f"numerics.{key}", val, "unknown key", f"valid keys: {sorted(num)}")
+        num[key] = val
+    num["theta"] = _num("numerics.theta", num["theta"], 0.0, hi=1.0)
+    num["tolerance"] = _num("numerics.tolerance", num["tolerance"], 0.0, hi=1e-2)
+    for key, lo in (("nz", 3), ("max_substeps", 1), ("max_iterations", 1)):
+        v = num[key]
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < lo:
+            raise ScenarioError(f"numerics.{key}", v, f"must be an integer >= {lo}", "")
+        num[key] = int(v)
+
+    comps = [validate_component(c, i, bathymetry) for i, c in enumerate(vegetation)]
+    names = [c.name for c in comps]
+    for i, n in enumerate(names):
+        if names.index(n) != i:
+            raise ScenarioError(f"vegetation[{i}].name", n,
+                                f"duplicates vegetation[{names.index(n)}].name",
+                                "give every component its own name")
+
+    if isinstance(breaking, bool) or breaking is None:
+        breaking = BreakingModel() if breaking else None
+    if isinstance(friction, bool) or friction is None:
+        friction = FrictionModel() if friction else None
+
+    # grid, dispersion
+    x = build_grid(bathymetry, dx, [v for c in comps for v in c.x])
+    depth = bathymetry.depth_at(x)
+    mono = isinstance(waves, Monochromatic)
+    if mono:
+        freq = np.array([waves.frequency])
+        wf = np.ones(1)
+        E0 = np.array([waves.variance])
+    else:
+        freq = waves.freq
+        wf = frequency_weights(freq)
+        E0 = waves.efth
+    sigma = 2 * np.pi * freq
+    k = np.asarray(wavenumber(sigma[None, :], depth[:, None], g))
+    kh = k * depth[:, None]
+    with np.errstate(over="ignore"):
+        ratio = np.where(2 * kh > 700, 0.0, 2 * kh / np.sinh(np.minimum(2 * kh, 700.0)))
+    cg = 0.5 * (1 + ratio) * sigma[None, :] / k
+    # shoaling only field: an upper bound for the wave height anywhere
+    E_shoal = (E0 * cg[0])[None, :] / cg
+    hrms_shoal = np.sqrt(8.0 * (E_shoal @ wf))
+    h0 = depth[0]
+    if hrms_shoal[0] > 0.9 * h0:
+        raise ScenarioError("waves", float(hrms_shoal[0]),
+                            f"the incident Hrms is {hrms_shoal[0] / h0:.2f} times the depth "
+                            f"{h0:g} m at the offshore boundary (waves this high have broken)",
+                            "check the wave height (m) and depth, or start the transect deeper")
+    if breaking is None and np.max(hrms_shoal / depth) > 0.73:
+        i = int(np.argmax(hrms_shoal / depth))
+        warn_input("physics.breaking", False,
+                   f"without sinks the waves would reach Hrms/h = {hrms_shoal[i] / depth[i]:.2f} "
+                   f"at x = {x[i]:g} m, beyond the breaking limit", "set breaking = true")
+
+    terms = {}
+    # vegetation
+    form = None
+    if comps:
+        per_freq = [c.name for c in comps if c.drag == "effective-length" and c.mode == "per-frequency"]
+        if mono:
+            if vegetation_form not in ("auto", "dalrymple"):
+                raise ScenarioError("physics.vegetation_form", vegetation_form,
+                                    "regular waves use the Dalrymple et al. (1984) form",
+                                    "remove vegetation_form or set it to \"dalrymple\"")
+            form = "dalrymple"
+        else:
+            if vegetation_form == "dalrymple":
+                raise ScenarioError("physics.vegetation_form", vegetation_form,
+                                    "the Dalrymple form is for regular waves",
+                                    "use \"mendez-losada\" or \"jacobsen\" for spectra")
+            if vegetation_form == "mendez-losada" and per_freq:
+                raise ScenarioError("physics.vegetation_form", vegetation_form,
+                                    f"components {per_freq} use a per-frequency effective length, "
+                                    "which only the frequency-resolved form can apply",
+                                    "set vegetation_form = \"jacobsen\" or drag.mode = \"representative\"")
+            form = vegetation_form if vegetation_form != "auto" else (
+                "jacobsen" if per_freq else "mendez-losada")
+        uses_blade = any(c.drag == "effective-length" for c in comps)
+        note = {"dalrymple": "Dalrymple et al. (1984), regular waves",
+                "mendez-losada": "Mendez & Losada (2004) as SWAN's source term (Suzuki et al. 2012)",
+                "jacobsen": "Jacobsen et al. (2019), frequency-resolved"}[form]
+        note += f"; {len(comps)} component(s): " + ", ".join(
+            f"{c.name} ({'effective length' if c.drag == 'effective-length' else 'bulk'})"
+            for c in comps)
+        if uses_blade:
+            _check_blade_tables(comps)
+        terms["vegetation"] = (True, note)
+    else:
+        terms["vegetation"] = (False, "no [[vegetation]] entries")
+
+    # breaking
+    if breaking is None:
+        terms["breaking"] = (False, "switched off (physics.breaking = false)")
+    else:
+        loss, rmax = _breaking_loss_bound(breaking, x, depth, E_shoal, wf, freq, cg, g)
+        if not breaking.always and loss < BREAKING_SKIP_THRESHOLD:
+            terms["breaking"] = (False, f"skipped: the scene never approaches breaking (on the "
+                                        f"undissipated field max Hrms/(gamma h) = {rmax:.3f} and "
+                                        f"{breaking.model} would remove {loss:.1e} < "
+                                        f"{BREAKING_SKIP_THRESHOLD:g} of the energy flux)")
+            breaking = None
+        else:
+            terms["breaking"] = (True, breaking.describe())
+    # friction
+    if friction is None:
+        terms["friction"] = (False, "switched off (physics.friction = false)")
+    else:
+        terms["friction"] = (True, friction.describe())
+
+    return Plan(x=x, depth=depth, waves=waves, freq=np.asarray(freq, float), weights=wf, k=k,
+                cg=cg, components=comps, vegetation_form=form, breaking=breaking,
+                friction=friction, terms=terms, bathymetry=bathymetry, dx=dx, rho=rho, nu=nu, g=g,
+                theta=num["theta"], nz=num["nz"], max_substeps=num["max_substeps"],
+                tolerance=num["tolerance"], max_iterations=num["max_iterations"],
+                meta=dict(meta or {}))
+
+
+def _check_blade_tables(comps):
+    """The effective-length method needs ``blade.effective_length``: fail before any computation
+    if it cannot be imported."""
+    import blade
+
+    try:
+        fn = getattr(blade, "effective_length")
+    except Exception as exc:  # ImportError from the lazy blade.table import, or missing data
+        i = next(i for i, c in enumerate(comps) if c.drag == "effective-length")
+        raise ScenarioError(f"vegetation[{i}].drag.method", "effective-length",
+                            f"the blade effective-length tables are not available ({exc})",
+                            "install/build the blade tables (blade.table), or use "
+                            "drag = { method = \"bulk\", cd = ... } for now") from exc
+    if not callable(fn):
+        raise ScenarioError("vegetation.drag", "effective-length",
+                            "blade.effective_length is not callable", "check the blade package")

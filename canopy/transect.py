@@ -1,0 +1,187 @@
+"""Run a :class:`canopy.plan.Plan`: integrate the spectral wave-energy balance along the transect
+and return an :class:`xarray.Dataset`.
+
+    d(E(f) c_g(f)) / dx = -D_veg(f) - D_break(f) - D_fric(f)
+
+The march itself is :func:`canopy._kernel.march` (exponential trapezoidal steps with sub-stepping,
+see there). Components whose coefficients depend on the local waves (effective length from the
+blade tables, C_D from KC or from a bulk law) are solved as a fixed point: march with the current
+coefficients, re-evaluate them from the new wave field at every node in one vectorised call,
+repeat until the largest relative change is below ``plan.tolerance``. The first guess uses the
+undissipated (shoaling-only) wave field.
+
+Output (units and long names as attributes): ``depth(x)``; spectral runs ``efth(x, freq)``,
+``hs``, ``hrms``, ``tm01``, ``tm02``, ``tp``; regular waves ``height(x)``; ``energy_flux``;
+``dissipation_<term>(x)`` [W m-2] and, for spectra, ``dissipation_<term>_spectrum(x, freq)``
+[W m-2 Hz-1] for every active term; ``qb`` with Battjes-Janssen breaking; per vegetation
+component ``present_<name>``, ``dissipation_vegetation_<name>``, ``le_l_<name>``, ``cd_<name>``
+and for the effective-length method ``Ca_<name>``, ``KC_<name>``, ``L_<name>``,
+``le_extrapolated_<name>``. Global attributes list the active and inactive terms with reasons.
+"""
+from __future__ import annotations
+
+import math
+import time
+import warnings
+
+import numpy as np
+
+from . import _kernel, elements
+from .plan import Plan
+
+__all__ = ["run", "march_plan"]
+
+_FORM_CODE = {"dalrymple": 0, "mendez-losada": 1, "jacobsen": 2}
+
+
+def _masks(plan: Plan):
+    x = plan.x
+    xm = 0.5 * (x[1:] + x[:-1])
+    nc = len(plan.components)
+    tol = 1e-9 * max(x[-1] - x[0], 1.0)
+    node_on = np.zeros((nc, x.size), np.uint8)
+    cell_on = np.zeros((nc, x.size - 1), np.uint8)
+    for c, comp in enumerate(plan.components):
+        node_on[c] = (x >= comp.x_start - tol) & (x <= comp.x_end + tol)
+        cell_on[c] = (xm > comp.x_start) & (xm < comp.x_end)
+    return node_on, cell_on
+
+
+class _State:
+    """Kernel arrays for the vegetation components (coefficients per node and frequency)."""
+
+    def __init__(self, plan: Plan):
+        nx, nf = plan.k.shape
+        nc = len(plan.components)
+        self.node_on, self.cell_on = _masks(plan)
+        self.zb = np.array([c.base for c in plan.components], float)
+        self.cdbn = np.zeros((nc, nx, nf))
+        self.ztop = np.zeros((nc, nx, nf))
+        self.coeffs = [None] * nc
+        for c, comp in enumerate(plan.components):
+            if not comp.dynamic:
+                self.cdbn[c] = comp.cd * comp.width * comp.density
+                self.ztop[c] = comp.base + comp.height
+
+    def set_coefficients(self, plan, c, co: elements.Coefficients):
+        comp = plan.components[c]
+        on = self.node_on[c].astype(bool)
+        le = co.le_l if co.per_frequency else co.le_l[:, None]
+        cd = co.cd if co.per_frequency else co.cd[:, None]
+        nf = self.cdbn.shape[2]
+        le = np.broadcast_to(le, (le.shape[0], nf))
+        cd = np.broadcast_to(cd, (cd.shape[0], nf))
+        self.cdbn[c][on] = cd[on] * comp.width * comp.density
+        self.ztop[c][on] = comp.base + le[on] * comp.height
+        # off the patch: any finite value (never used by the kernel)
+        self.cdbn[c][~on] = 0.0
+        self.ztop[c][~on] = comp.base
+        self.coeffs[c] = co
+
+
+def march_plan(plan: Plan, state: _State):
+    """One march over the grid with the coefficients held in ``state``."""
+    nx, nf = plan.k.shape
+    nc = len(plan.components)
+    E0 = (np.array([plan.waves.variance]) if plan.monochromatic else plan.waves.efth)
+    F0 = np.ascontiguousarray(E0 * plan.cg[0])
+    out = {"E": np.empty((nx, nf)), "Dveg": np.empty((nc, nx, nf)), "Dbrk": np.empty((nx, nf)),
+           "Dfric": np.empty((nx, nf)), "Qb": np.empty(nx), "nsub": np.zeros(max(nx - 1, 1), np.int64)}
+    brk = plan.breaking
+    fr = plan.friction
+    form = _FORM_CODE.get(plan.vegetation_form, 1)
+    _kernel.march(
+        np.ascontiguousarray(plan.x), np.ascontiguousarray(plan.depth),
+        np.ascontiguousarray(plan.k), np.ascontiguousarray(plan.cg),
+        np.ascontiguousarray(2 * np.pi * plan.freq), np.ascontiguousarray(plan.weights), F0,
+        form, state.cell_on, state.node_on, state.cdbn, state.zb, state.ztop, int(plan.nz),
+        0 if brk is None else brk.code, 1.0 if brk is None else float(brk.alpha),
+        0.73 if brk is None else float(brk.gamma), 1.0 if brk is None else float(brk.B),
+        0 if fr is None else fr.code, 0.038 if fr is None else float(fr.cf),
+        0.05 if fr is None else float(fr.roughness), float(plan.g), float(plan.theta),
+        int(plan.max_substeps), out["E"], out["Dveg"], out["Dbrk"], out["Dfric"], out["Qb"],
+        out["nsub"])
+    return out
+
+
+def _check_finite(out):
+    for key, a in out.items():
+        if not np.all(np.isfinite(a)):
+            bad = np.argwhere(~np.isfinite(a))[0]
+            raise RuntimeError(f"the transect integration produced a non-finite {key} at index "
+                               f"{tuple(int(b) for b in bad)}; this is a bug -- please report the "
+                               "scenario")
+
+
+def _update_dynamic(plan, state, E, relax):
+    """Re-evaluate wave-dependent coefficients; return the largest relative change."""
+    change = 0.0
+    for c, comp in enumerate(plan.components):
+        if not comp.dynamic:
+            continue
+        nodes = np.flatnonzero(state.node_on[c])
+        new = elements.evaluate(comp, E, plan, nodes)
+        old = state.coeffs[c]
+        if old is not None:
+            on = nodes
+            for a_new, a_old in ((new.le_l, old.le_l), (new.cd, old.cd)):
+                d = np.abs(a_new[on] - a_old[on]) / np.maximum(np.abs(a_old[on]), 1e-12)
+                change = max(change, float(np.max(d)) if d.size else 0.0)
+            if relax < 1.0:
+                new.le_l[on] = relax * new.le_l[on] + (1 - relax) * old.le_l[on]
+                new.cd[on] = relax * new.cd[on] + (1 - relax) * old.cd[on]
+        else:
+            change = math.inf
+        state.set_coefficients(plan, c, new)
+    return change
+
+
+def run(plan: Plan):
+    """Integrate the plan; returns the output :class:`xarray.Dataset` (see module docstring)."""
+    t0 = time.perf_counter()
+    state = _State(plan)
+    dynamic = [c for c, comp in enumerate(plan.components) if comp.dynamic]
+    iterations = 0
+    residual = 0.0
+    if dynamic:
+        # check the groups once through blade's own validation (clear messages on odd inputs)
+        E_shoal = ((np.array([plan.waves.variance]) if plan.monochromatic else plan.waves.efth)
+                   * plan.cg[0])[None, :] / plan.cg
+        for c in dynamic:
+            comp = plan.components[c]
+            if comp.drag == "effective-length":
+                nodes = np.flatnonzero(state.node_on[c])[:1]
+                U, T, _ = elements.velocities(comp, E_shoal, plan, nodes)
+                elements.check_against_blade(comp, U[0], np.atleast_1d(T)[0], plan.rho, plan.g)
+        _update_dynamic(plan, state, E_shoal, 1.0)
+        relax = 1.0
+        last = math.inf
+        for iterations in range(1, plan.max_iterations + 1):
+            out = march_plan(plan, state)
+            _check_finite(out)
+            residual = _update_dynamic(plan, state, out["E"], relax)
+            if residual < plan.tolerance:
+                break
+            if residual > 0.9 * last and relax > 0.2:
+                relax *= 0.5  # oscillating or stalling: under-relax
+            last = residual
+        else:
+            if residual > 1e-3:
+                raise RuntimeError(
+                    f"the wave-dependent vegetation coefficients did not converge in "
+                    f"{plan.max_iterations} iterations (largest relative change {residual:.2e}); "
+                    "raise numerics.max_iterations or check the component properties")
+            warnings.warn(f"vegetation coefficients converged only to {residual:.2e} "
+                          f"(tolerance {plan.tolerance:g}) in {plan.max_iterations} iterations",
+                          RuntimeWarning, stacklevel=2)
+        # final march with the converged coefficients
+        out = march_plan(plan, state)
+        for c in dynamic:
+            elements.warn_extrapolated(plan.components[c], state.coeffs[c])
+    else:
+        out = march_plan(plan, state)
+    _check_finite(out)
+    from .output import to_dataset
+
+    return to_dataset(plan, state, out, iterations=iterations, residual=residual,
+                      elapsed=time.perf_counter() - t0)

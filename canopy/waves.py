@@ -1,0 +1,481 @@
+"""Linear wave kinematics and incident wave conditions for the canopy energy balance.
+
+Everything here is linear (Airy) theory in SI units:
+
+* dispersion ``omega^2 = g k tanh(k h)`` via :func:`blade.forcing.wavenumber` (Guo 2002 start,
+  Newton to a relative residual < 1e-12),
+* group velocity ``c_g = n omega / k`` with ``n = (1 + 2kh / sinh 2kh) / 2``,
+* one-dimensional variance density spectra ``E(f)`` [m2 Hz-1]: JONSWAP, TMA and
+  Pierson-Moskowitz shapes from :mod:`wavespectra.construct.frequency`, or a spectrum read from a
+  SWAN / WAVEWATCH III / netCDF file with the wavespectra readers and integrated over direction,
+* spectral moments ``m_n = int f^n E(f) df`` on the computational frequency grid and the
+  statistics derived from them (``Hs = 4 sqrt(m0)``, ``Hrms = sqrt(8 m0)``, ``Tm01 = m0/m1``,
+  ``Tm02 = sqrt(m0/m2)``, ``Tp``),
+* monochromatic waves (height ``H``, period ``T``).
+
+Moments use the trapezoidal weights of the frequency grid (:func:`frequency_weights`), the same
+weights the transect integrator uses, so that the ``Hs`` of a constructed spectrum is exactly the
+requested one on that grid.
+
+References
+----------
+Hasselmann, K. et al. (1973) Measurements of wind-wave growth and swell decay during the JONSWAP
+project. Dtsch. Hydrogr. Z. A8(12).
+Bouws, E., Guenther, H., Rosenthal, W. & Vincent, C.L. (1985) Similarity of the wind wave spectrum
+in finite depth water. J. Geophys. Res. 90(C1), 975-986.
+Pierson, W.J. & Moskowitz, L. (1964) J. Geophys. Res. 69(24), 5181-5190.
+Guo, J. (2002) Simple and explicit solution of wave dispersion equation. Coastal Eng. 45, 71-74.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from blade.forcing import GRAVITY, wavenumber
+
+__all__ = [
+    "GRAVITY", "wavenumber", "group_velocity", "phase_velocity", "frequency_grid",
+    "frequency_weights", "default_frequency_range", "jonswap_spectrum", "tma_spectrum",
+    "pierson_moskowitz_spectrum", "read_spectrum", "spectral_moment", "significant_wave_height",
+    "rms_wave_height", "mean_period_tm01", "mean_period_tm02", "peak_period", "Monochromatic",
+    "Spectrum", "orbital_velocity_amplitude",
+]
+
+
+# --------------------------------------------------------------------------------------------
+# kinematics
+# --------------------------------------------------------------------------------------------
+def group_velocity(freq, depth, g=GRAVITY):
+    """Linear group velocity ``c_g`` [m s-1].
+
+    ``c_g = n c``, ``c = omega / k``, ``n = 1/2 (1 + 2 k h / sinh(2 k h))``, with ``k`` from
+    :func:`wavenumber`. For ``kh > 350`` the ratio ``2kh / sinh 2kh`` underflows to zero (deep
+    water), which is the exact limit.
+
+    Parameters
+    ----------
+    freq : float or array_like
+        Frequency ``f`` [Hz], > 0.
+    depth : float or array_like
+        Still-water depth ``h`` [m], > 0 (broadcast against ``freq``).
+    g : float
+        Gravitational acceleration [m s-2].
+
+    Returns
+    -------
+    ndarray or float
+        ``c_g`` [m s-1], broadcast shape of the inputs.
+    """
+    omega = 2.0 * np.pi * np.asarray(freq, dtype=float)
+    k = np.asarray(wavenumber(omega, depth, g))
+    kh = k * np.asarray(depth, dtype=float)
+    two_kh = 2.0 * kh
+    with np.errstate(over="ignore"):
+        ratio = np.where(two_kh > 700.0, 0.0, two_kh / np.sinh(np.minimum(two_kh, 700.0)))
+    cg = 0.5 * (1.0 + ratio) * omega / k
+    return cg if cg.ndim else float(cg)
+
+
+def phase_velocity(freq, depth, g=GRAVITY):
+    """Linear phase velocity ``c = omega / k`` [m s-1] (``freq`` [Hz], ``depth`` [m])."""
+    omega = 2.0 * np.pi * np.asarray(freq, dtype=float)
+    c = omega / np.asarray(wavenumber(omega, depth, g))
+    return c if c.ndim else float(c)
+
+
+def orbital_velocity_amplitude(height, period, depth, z, g=GRAVITY):
+    """Horizontal orbital velocity amplitude of a linear wave at height ``z`` above the bed.
+
+    ``U(z) = (H/2) omega cosh(k z) / sinh(k h)`` (Dean & Dalrymple 1991, Eq. 4.46), evaluated in
+    an overflow-free form. All arguments broadcast.
+
+    Parameters
+    ----------
+    height : array_like
+        Wave height ``H`` [m].
+    period : array_like
+        Wave period ``T`` [s].
+    depth : array_like
+        Still-water depth ``h`` [m].
+    z : array_like
+        Height above the bed [m], ``0 <= z <= h``.
+    """
+    omega = 2.0 * np.pi / np.asarray(period, dtype=float)
+    h = np.asarray(depth, dtype=float)
+    k = np.asarray(wavenumber(omega, h, g))
+    z = np.asarray(z, dtype=float)
+    # cosh(kz)/sinh(kh) = (e^{k(z-h)} + e^{-k(z+h)}) / (1 - e^{-2kh})
+    ratio = (np.exp(k * (z - h)) + np.exp(-k * (z + h))) / (-np.expm1(-2.0 * k * h))
+    u = 0.5 * np.asarray(height, dtype=float) * omega * ratio
+    return u if u.ndim else float(u)
+
+
+# --------------------------------------------------------------------------------------------
+# frequency grids and moments
+# --------------------------------------------------------------------------------------------
+def default_frequency_range(tp):
+    """Default computational band for a peak period ``tp`` [s]: ``[0.5 f_p, 5 f_p]``, 48 points,
+    logarithmic spacing.
+
+    Below ``0.5 f_p`` a JONSWAP spectrum holds less than 1e-8 of its variance; above ``5 f_p`` the
+    ``f^-5`` tail holds about 0.1 % (so ``Hs`` is unaffected after normalisation; ``Tm02``, which
+    weights the tail by ``f^2``, is a few per cent longer than with an infinite tail).
+    """
+    fp = 1.0 / float(tp)
+    return {"min": 0.5 * fp, "max": 5.0 * fp, "count": 48, "spacing": "log"}
+
+
+def frequency_grid(fmin, fmax, count, spacing="log"):
+    """Computational frequencies [Hz]: ``count`` points from ``fmin`` to ``fmax`` inclusive.
+
+    Parameters
+    ----------
+    fmin, fmax : float
+        Lowest and highest frequency [Hz], ``0 < fmin < fmax``.
+    count : int
+        Number of frequencies, >= 3.
+    spacing : {"log", "linear"}
+        Geometric (constant ``df/f``, as SWAN) or uniform spacing.
+    """
+    fmin, fmax, count = float(fmin), float(fmax), int(count)
+    if not (math.isfinite(fmin) and fmin > 0):
+        raise ValueError(f"fmin = {fmin!r} Hz: must be > 0")
+    if not (math.isfinite(fmax) and fmax > fmin):
+        raise ValueError(f"fmax = {fmax!r} Hz: must be > fmin = {fmin!r} Hz")
+    if count < 3:
+        raise ValueError(f"count = {count!r}: need at least 3 frequencies")
+    if spacing == "log":
+        return np.geomspace(fmin, fmax, count)
+    if spacing == "linear":
+        return np.linspace(fmin, fmax, count)
+    raise ValueError(f"spacing = {spacing!r}: valid values are 'log' and 'linear'")
+
+
+def frequency_weights(freq):
+    """Trapezoidal quadrature weights ``w_i`` [Hz] so that ``int E df ~ sum_i w_i E_i``.
+
+    ``w_i = (f_{i+1} - f_{i-1}) / 2`` inside, half cells at the ends. A single frequency gets the
+    weight 1 (a monochromatic wave: ``E`` then holds the variance ``H^2/8`` itself).
+    """
+    f = np.asarray(freq, dtype=float)
+    if f.ndim != 1 or f.size == 0:
+        raise ValueError("freq must be a non-empty 1-D array of frequencies in Hz")
+    if f.size == 1:
+        return np.ones(1)
+    if np.any(np.diff(f) <= 0):
+        raise ValueError("freq must be strictly increasing")
+    w = np.empty_like(f)
+    w[1:-1] = 0.5 * (f[2:] - f[:-2])
+    w[0] = 0.5 * (f[1] - f[0])
+    w[-1] = 0.5 * (f[-1] - f[-2])
+    return w
+
+
+def spectral_moment(efth, freq, n, axis=-1):
+    """Spectral moment ``m_n = int f^n E(f) df`` [m2 Hz^n] with :func:`frequency_weights`.
+
+    ``efth`` [m2 Hz-1] may carry other dimensions; ``axis`` is its frequency axis.
+    """
+    e = np.asarray(efth, dtype=float)
+    f = np.asarray(freq, dtype=float)
+    w = frequency_weights(f) * f**n
+    return np.tensordot(np.moveaxis(e, axis, -1), w, axes=([-1], [0]))
+
+
+def significant_wave_height(efth, freq, axis=-1):
+    """Spectral significant wave height ``Hm0 = 4 sqrt(m0)`` [m]."""
+    return 4.0 * np.sqrt(spectral_moment(efth, freq, 0, axis))
+
+
+def rms_wave_height(efth, freq, axis=-1):
+    """Root-mean-square wave height ``Hrms = sqrt(8 m0)`` [m] (Rayleigh-distributed heights)."""
+    return np.sqrt(8.0 * spectral_moment(efth, freq, 0, axis))
+
+
+def _ratio(num, den, name):
+    num = np.asarray(num, dtype=float)
+    den = np.asarray(den, dtype=float)
+    if np.any(den <= 0):
+        raise ValueError(f"{name}: the spectrum has zero variance somewhere; the period is undefined")
+    return num / den
+
+
+def mean_period_tm01(efth, freq, axis=-1):
+    """Mean period ``Tm01 = m0 / m1`` [s]."""
+    return _ratio(spectral_moment(efth, freq, 0, axis), spectral_moment(efth, freq, 1, axis), "Tm01")
+
+
+def mean_period_tm02(efth, freq, axis=-1):
+    """Zero-crossing mean period ``Tm02 = sqrt(m0 / m2)`` [s]."""
+    return np.sqrt(_ratio(spectral_moment(efth, freq, 0, axis),
+                          spectral_moment(efth, freq, 2, axis), "Tm02"))
+
+
+def peak_period(efth, freq, axis=-1):
+    """Peak period ``Tp = 1 / f_p`` [s] with the peak refined by a parabola through the discrete
+    maximum and its two neighbours in ``ln f`` (so ``Tp`` varies smoothly along a transect instead
+    of jumping between grid frequencies). At an end of the grid the grid frequency is returned.
+    """
+    e = np.moveaxis(np.asarray(efth, dtype=float), axis, -1)
+    f = np.asarray(freq, dtype=float)
+    lf = np.log(f)
+    i = np.argmax(e, axis=-1)
+    n = f.size
+    inner = (i > 0) & (i < n - 1)
+    ic = np.clip(i, 1, max(n - 2, 1))
+    if n >= 3:
+        y0 = np.take_along_axis(e, (ic - 1)[..., None], -1)[..., 0]
+        y1 = np.take_along_axis(e, ic[..., None], -1)[..., 0]
+        y2 = np.take_along_axis(e, (ic + 1)[..., None], -1)[..., 0]
+        x0, x1, x2 = lf[ic - 1], lf[ic], lf[ic + 1]
+        # vertex of the parabola through the three points
+        d0, d2 = x0 - x1, x2 - x1
+        a = ((y0 - y1) * d2 - (y2 - y1) * d0)
+        b = ((y0 - y1) * d2 * d2 - (y2 - y1) * d0 * d0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            shift = np.where(a != 0, 0.5 * b / np.where(a != 0, a, 1.0), 0.0)
+        shift = np.clip(shift, d0, d2)
+        lpk = np.where(inner, x1 + shift, lf[i])
+    else:
+        lpk = lf[i]
+    tp = np.exp(-lpk)
+    return tp if np.ndim(tp) else float(tp)
+
+
+# --------------------------------------------------------------------------------------------
+# incident conditions
+# --------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Monochromatic:
+    """Regular waves of height ``height`` [m] and period ``period`` [s] at the offshore boundary."""
+
+    height: float
+    period: float
+
+    def __post_init__(self):
+        for name in ("height", "period"):
+            v = float(getattr(self, name))
+            if not (math.isfinite(v) and v > 0):
+                raise ValueError(f"monochromatic {name} = {v!r}: must be a finite number > 0")
+
+    @property
+    def frequency(self):
+        return 1.0 / self.period
+
+    @property
+    def variance(self):
+        """Surface-elevation variance ``m0 = H^2 / 8`` [m2]."""
+        return self.height**2 / 8.0
+
+
+@dataclass(frozen=True)
+class Spectrum:
+    """A one-dimensional variance density spectrum ``E(f)`` [m2 Hz-1] on frequencies ``freq`` [Hz]
+    at the offshore boundary. ``source`` describes where it came from (for metadata)."""
+
+    freq: np.ndarray
+    efth: np.ndarray
+    source: str = "custom"
+    meta: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        f = np.asarray(self.freq, dtype=float).ravel()
+        e = np.asarray(self.efth, dtype=float).ravel()
+        if f.size < 3:
+            raise ValueError(f"spectrum has {f.size} frequencies: need at least 3")
+        if e.shape != f.shape:
+            raise ValueError(f"spectrum efth has {e.size} values for {f.size} frequencies")
+        if not (np.all(np.isfinite(f)) and np.all(f > 0) and np.all(np.diff(f) > 0)):
+            raise ValueError("spectrum frequencies must be finite, > 0 Hz and strictly increasing")
+        if not np.all(np.isfinite(e)):
+            raise ValueError(f"spectrum ({self.source}) contains NaN or infinite densities")
+        if np.any(e < 0):
+            raise ValueError(f"spectrum ({self.source}) has negative densities "
+                             f"(min {e.min():.3g} m2/Hz)")
+        if not np.any(e > 0):
+            raise ValueError(f"spectrum ({self.source}) holds no energy")
+        object.__setattr__(self, "freq", f)
+        object.__setattr__(self, "efth", e)
+
+    @property
+    def weights(self):
+        return frequency_weights(self.freq)
+
+    @property
+    def hs(self):
+        return float(significant_wave_height(self.efth, self.freq))
+
+    @property
+    def tp(self):
+        return float(peak_period(self.efth, self.freq))
+
+
+def _normalise(freq, efth, hs):
+    m0 = float(np.sum(frequency_weights(freq) * efth))
+    if not (m0 > 0 and math.isfinite(m0)):
+        raise ValueError("the spectral shape has no energy on the frequency grid: widen the "
+                         "frequency range around the peak frequency 1/tp")
+    return efth * (hs / 4.0) ** 2 / m0
+
+
+def _check_shape_args(hs, tp, freq):
+    for name, v in (("hs", hs), ("tp", tp)):
+        v = float(v)
+        if not (math.isfinite(v) and v > 0):
+            raise ValueError(f"{name} = {v!r}: must be a finite number > 0")
+    f = np.asarray(freq, dtype=float)
+    fp = 1.0 / tp
+    if not (f[0] < fp < f[-1]):
+        raise ValueError(f"peak frequency 1/tp = {fp:.4g} Hz lies outside the frequency grid "
+                         f"[{f[0]:.4g}, {f[-1]:.4g}] Hz: widen waves.frequencies")
+    return f
+
+
+def jonswap_spectrum(freq, hs, tp, gamma=3.3, sigma_a=0.07, sigma_b=0.09):
+    """JONSWAP spectrum (Hasselmann et al. 1973) scaled to ``Hs`` on the given grid.
+
+    ``E(f) = alpha g^2 (2 pi)^-4 f^-5 exp(-5/4 (f/f_p)^-4) gamma^r``,
+    ``r = exp(-(f - f_p)^2 / (2 sigma^2 f_p^2))``, ``sigma = sigma_a`` (``f <= f_p``) or
+    ``sigma_b``; the shape comes from :func:`wavespectra.construct.frequency.jonswap` and
+    ``alpha`` is replaced by the factor that makes ``4 sqrt(m0) = hs`` with
+    :func:`frequency_weights`.
+
+    Parameters
+    ----------
+    freq : array_like
+        Frequencies [Hz], increasing.
+    hs : float
+        Significant wave height ``Hm0`` [m].
+    tp : float
+        Peak period [s] (``f_p = 1/tp`` must lie inside the grid).
+    gamma : float
+        Peak enhancement factor [-], >= 1 (1 gives Pierson-Moskowitz).
+    sigma_a, sigma_b : float
+        Peak widths below and above ``f_p`` [-].
+
+    Returns
+    -------
+    Spectrum
+    """
+    from wavespectra.construct.frequency import jonswap
+
+    f = _check_shape_args(hs, tp, freq)
+    if not (math.isfinite(gamma) and gamma >= 1.0):
+        raise ValueError(f"gamma = {gamma!r}: JONSWAP peak enhancement must be >= 1 "
+                         "(3.3 is the JONSWAP mean; 1 is Pierson-Moskowitz)")
+    e = jonswap(f, fp=1.0 / tp, gamma=gamma, sigma_a=sigma_a, sigma_b=sigma_b).values
+    return Spectrum(f, _normalise(f, np.asarray(e, dtype=float), hs),
+                    source=f"JONSWAP Hs={hs:g} m Tp={tp:g} s gamma={gamma:g}",
+                    meta={"hs": hs, "tp": tp, "gamma": gamma})
+
+
+def tma_spectrum(freq, hs, tp, depth, gamma=3.3, sigma_a=0.07, sigma_b=0.09):
+    """TMA finite-depth spectrum (Bouws et al. 1985): JONSWAP times the Kitaigorodskii depth
+    function, shape from :func:`wavespectra.construct.frequency.tma`, scaled to ``hs`` [m].
+
+    Parameters as :func:`jonswap_spectrum`, plus ``depth`` [m] (the depth where the spectrum is
+    specified, normally the offshore end of the transect).
+    """
+    from wavespectra.construct.frequency import tma
+
+    f = _check_shape_args(hs, tp, freq)
+    if not (math.isfinite(depth) and depth > 0):
+        raise ValueError(f"depth = {depth!r} m: must be > 0")
+    e = tma(f, fp=1.0 / tp, dep=depth, gamma=gamma, sigma_a=sigma_a, sigma_b=sigma_b).values
+    return Spectrum(f, _normalise(f, np.asarray(e, dtype=float), hs),
+                    source=f"TMA Hs={hs:g} m Tp={tp:g} s gamma={gamma:g} depth={depth:g} m",
+                    meta={"hs": hs, "tp": tp, "gamma": gamma, "depth": depth})
+
+
+def pierson_moskowitz_spectrum(freq, hs, tp):
+    """Pierson-Moskowitz spectrum (Pierson & Moskowitz 1964), shape from
+    :func:`wavespectra.construct.frequency.pierson_moskowitz`, scaled to ``hs`` [m]:
+    ``E(f) ∝ f^-5 exp(-5/4 (f/f_p)^-4)``."""
+    from wavespectra.construct.frequency import pierson_moskowitz
+
+    f = _check_shape_args(hs, tp, freq)
+    e = pierson_moskowitz(f, fp=1.0 / tp).values
+    return Spectrum(f, _normalise(f, np.asarray(e, dtype=float), hs),
+                    source=f"Pierson-Moskowitz Hs={hs:g} m Tp={tp:g} s", meta={"hs": hs, "tp": tp})
+
+
+_READERS = {"swan": "read_swan", "ww3": "read_ww3", "netcdf": "read_netcdf"}
+
+
+def guess_spectrum_format(path):
+    """``"swan"`` for ``.spec``/``.sp1``/``.sp2``/``.swn``, ``"netcdf"`` for ``.nc``, else None."""
+    suffix = Path(path).suffix.lower()
+    if suffix in (".spec", ".sp1", ".sp2", ".swn"):
+        return "swan"
+    if suffix in (".nc", ".nc4", ".netcdf"):
+        return "netcdf"
+    return None
+
+
+def read_spectrum(path, format=None, time=0, site=0, freq=None):
+    """Read a wave spectrum with the wavespectra readers and reduce it to ``E(f)`` [m2 Hz-1].
+
+    A directional spectrum is integrated over direction (``SpecArray.oned``): the transect model
+    treats all energy as normally incident. One time and one site are selected by index.
+
+    Parameters
+    ----------
+    path : str or path-like
+        Spectrum file.
+    format : {"swan", "ww3", "netcdf"}, optional
+        Reader: :func:`wavespectra.read_swan`, :func:`wavespectra.read_ww3` or
+        :func:`wavespectra.read_netcdf` (a wavespectra-convention netCDF, variable ``efth`` on
+        ``freq`` [and ``dir``]). Default from the file suffix.
+    time, site : int
+        Index of the record and of the site/station to use (ignored when absent).
+    freq : array_like, optional
+        Frequencies [Hz] to interpolate onto (linear in ``E``, zero outside the file's range).
+        Default: the file's frequencies.
+
+    Returns
+    -------
+    Spectrum
+    """
+    import wavespectra
+
+    path = Path(path)
+    if not path.exists():
+        raise FileNotFoundError(f"spectrum file {path} does not exist")
+    fmt = format or guess_spectrum_format(path)
+    if fmt not in _READERS:
+        raise ValueError(f"spectrum file {path}: format = {fmt!r}; valid formats are "
+                         f"{sorted(_READERS)} (set waves.format)")
+    reader = getattr(wavespectra, _READERS[fmt])
+    try:
+        ds = reader(str(path))
+    except Exception as exc:
+        raise ValueError(f"cannot read spectrum file {path} as {fmt}: {exc}") from exc
+    da = ds["efth"] if hasattr(ds, "data_vars") else ds
+    for dim, idx in (("time", time), ("site", site)):
+        if dim in da.dims:
+            n = da.sizes[dim]
+            if not (-n <= int(idx) < n):
+                raise ValueError(f"spectrum file {path}: {dim} index {idx} out of range "
+                                 f"(file has {n})")
+            da = da.isel({dim: int(idx)})
+    if "dir" in da.dims:
+        da = da.spec.oned()
+    extra = [d for d in da.dims if d != "freq"]
+    if extra:
+        raise ValueError(f"spectrum file {path}: cannot reduce dimensions {extra} to E(f); "
+                         "select them beforehand")
+    f_file = np.asarray(da["freq"].values, dtype=float)
+    e_file = np.asarray(da.values, dtype=float)
+    order = np.argsort(f_file)
+    f_file, e_file = f_file[order], e_file[order]
+    if freq is not None:
+        f = np.asarray(freq, dtype=float)
+        e = np.interp(f, f_file, e_file, left=0.0, right=0.0)
+    else:
+        f, e = f_file, e_file
+    return Spectrum(f, e, source=f"file {path.name} ({fmt})",
+                    meta={"path": str(path), "format": fmt, "time_index": int(time),
+                          "site_index": int(site)})
