@@ -28,7 +28,8 @@ excursion error is tabulated too. The defaults are chosen on the combined front 
 the three cases against their total time): the cheapest setting with error <= 0.5 % (single
 solves) and <= 1 % (table builds); each is checked to lie on every case's own Pareto front.
 
-Outputs: the tables on stdout, docs/figures/error_vs_runtime.png, docs/figures/error_vs_runtime.csv.
+Outputs: the tables on stdout and docs/figures/error_vs_runtime.png (--quick: ..._quick.png);
+--csv PATH also writes every sweep point.
 
 Run:  python benchmarks/error_vs_runtime.py            (full sweep, about 5 minutes on 2 cores)
       python benchmarks/error_vs_runtime.py --quick    (N <= 512, steps <= 480, 1 repeat, ~1 min)
@@ -203,6 +204,7 @@ def main(argv=None):
                     help="N <= 512, steps <= 480, reference at 512 x 480, one repeat")
     ap.add_argument("--repeats", type=int, default=None, help="timed runs per point (default 3)")
     ap.add_argument("--no-figure", action="store_true")
+    ap.add_argument("--csv", help="also write every sweep point to this CSV file")
     args = ap.parse_args(argv)
     repeats = args.repeats or (1 if args.quick else 3)
     if args.quick:
@@ -331,10 +333,17 @@ def main(argv=None):
         cand = comb[(comb.front) & (comb.bound <= target)].sort_values("seconds")
         if len(cand):
             chosen[what] = tuple(cand.iloc[0][keycols])
+    fixed = {}
+    for what, target in TARGETS.items():
+        c4 = comb[comb.tol == 1e-4].reset_index(drop=True)
+        c4 = c4.loc[pareto(list(zip(c4.seconds, c4.bound)))]
+        cand = c4[c4.bound <= target].sort_values("seconds")
+        if len(cand):
+            fixed[what + " (tol kept at 1e-4)"] = tuple(cand.iloc[0][keycols])
     chosen["current default"] = CURRENT_DEFAULT
     print("\n== Defaults (rule: cheapest point of the combined front whose worst bound meets the "
           "target: 0.5 % single solves, 1 % table builds)")
-    for what, key in chosen.items():
+    for what, key in list(chosen.items()) + list(fixed.items()):
         r = ok[(ok.n == key[0]) & (ok.steps == key[1]) & (ok.tol == key[2])].set_index("case")
         if len(r) != len(labels):
             print(f"{what:<18} {key}: not in the sweep")
@@ -353,9 +362,9 @@ def main(argv=None):
                   f"{'yes' if key in per_case_front[lb] else 'no'}")
 
     FIG.mkdir(parents=True, exist_ok=True)
-    csv = FIG / ("error_vs_runtime_quick.csv" if args.quick else "error_vs_runtime.csv")
-    df.to_csv(csv, index=False)
-    print(f"\nwrote {csv.relative_to(ROOT)}")
+    if args.csv:
+        df.to_csv(args.csv, index=False)
+        print(f"\nwrote {args.csv}")
     if not args.no_figure:
         png = FIG / ("error_vs_runtime_quick.png" if args.quick else "error_vs_runtime.png")
         figure(df, labels, per_case_front, comb, chosen, png, nf, sf)

@@ -189,6 +189,9 @@ def _sweep(N, h, cth, sth, A, Bt, Dr, Di, Kb, T, R, y, alpha, betar, betai, gamm
     with ghosts y_{-1} = -y_0 (clamped base) and y_N = y_{N-1} (moment-free tip),
     dG_k = H_{k+1} + (h/2) J_k dx_k, dx_k = W_k + (h/2) E_k y_k, H_k = H_{k+1} + h J_k dx_k,
     W_{k+1} = W_k + h E_k y_k, and J_k the (negative definite) force Jacobian in the rotated frame.
+    Compression (T < 0) is left out of the iteration matrix: it would make it nearly singular where
+    a flexible blade is pushed along its length (grid-scale buckling), and leaving it out changes
+    only the convergence rate, not the converged answer (the residual keeps it).
     """
     ih2 = 1.0 / (h * h)
     # affine maps at k+1: y_{k+1} = a y_k + b.W_{k+1} + g ; H_{k+1} = Py y_k + PW W_{k+1} + p
@@ -227,7 +230,7 @@ def _sweep(N, h, cth, sth, A, Bt, Dr, Di, Kb, T, R, y, alpha, betar, betai, gamm
         # J e: the force response to the segment's own displacement (h/2 e y_k)
         Jer = J00 * er + J01 * ei
         Jei = J01 * er + J11 * ei
-        d = ((a1 - 2.0) * ih2 - T[k] + (er * Hyr + ei * Hyi) + 0.25 * h * h * (er * Jer + ei * Jei)
+        d = ((a1 - 2.0) * ih2 - max(T[k], 0.0) + (er * Hyr + ei * Hyi) + 0.25 * h * h * (er * Jer + ei * Jei)
              + 0.5 * h * (er * Dr[k] + ei * Di[k]))
         cWr = br * ih2 + (er * M00 + ei * M10)
         cWi = bi * ih2 + (er * M01 + ei * M11)
@@ -558,9 +561,10 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                         return DIVERGED, cycle, step, total_newton, max_used, substeps
                     return NEWTON_FAILED, cycle, step, total_newton, max_used, substeps
             a2 = a * a
-            # accept the step. Positions (the BDF history) are recomputed exactly from the final
-            # angles; forces and diagnostics are those of the last iterate, which differs from
-            # the final one by less than newton_tol -- a second force evaluation buys nothing.
+            # accept the step: positions, velocities, accelerations and forces are recomputed at
+            # the accepted angles. (The last iterate is not good enough for the diagnostics: the
+            # inertia terms carry 1/dt^2, so an angle error of newton_tol can move the force by
+            # a percent at fine steps.)
             for k in range(N):
                 th_old2[k] = th_old[k]
                 th_old[k] = theta[k]
@@ -574,6 +578,10 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                 vi[k] = a * xi[k] + hvi[k]
                 accr[k] = a2 * xr[k] + har[k]
                 acci[k] = a2 * xi[k] + hai[k]
+            _forces(N, h, theta, cth, sth, xr, xi, vr, vi, accr, acci, t, tc, ts, nh, z0, dz, nz,
+                    ucos, usin, wcos, wsin, ramp, dramp, cD, cF, cAM, cFK, mI, B, L,
+                    fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di, nar, utr, zbed, kbed, Kb)
+            Fx, Fz = _tip_cumulative(N, h, fr, fi, Gr, Gi)
             for k in range(N):
                 x0r[k] = x1r[k]
                 x0i[k] = x1i[k]

@@ -151,15 +151,23 @@ def plot_results(results, path=None, *, labels=None, colors=None, align=True, di
     half_w = max(xr * 1.12, 0.28 * (zmax - zmin))
     aspect = (zmax * 1.1 - (zmin - 0.03 * Ls)) / (2.0 * half_w)
 
+    # exact figure geometry (inches) so that the equal-aspect posture boxes fill their cells
     ncols = min(n_postures, 6)
     nrows = int(math.ceil(n_postures / ncols))
-    panel_w = 1.55
-    row_h = panel_w * aspect + 0.55          # panel plus its title and tick labels
-    force_h = 2.6
-    fig_h = row_h * nrows + force_h + 0.7
-    fig = Figure(figsize=(panel_w * ncols + 1.4, fig_h), dpi=dpi)
-    gs = fig.add_gridspec(nrows + 1, ncols, height_ratios=[row_h] * nrows + [force_h],
-                          hspace=0.42, wspace=0.12, top=1.0 - 0.45 / fig_h, bottom=0.35 / fig_h)
+    pw = 1.55                                 # posture box width
+    ph = pw * aspect                          # posture box height
+    fh = 2.4                                  # force panel height
+    wsp = 0.12                                # gap between columns, in box widths
+    gap = 0.72                                # gap between rows (titles, tick labels)
+    left, right, top, bottom = 0.6, 0.7, 0.55, 0.5
+    fig_w = left + right + pw * (ncols + (ncols - 1) * wsp)
+    fig_h = top + bottom + nrows * ph + fh + nrows * gap
+    fig = Figure(figsize=(fig_w, fig_h), dpi=dpi)
+    mean_h = (nrows * ph + fh) / (nrows + 1)
+    gs = fig.add_gridspec(nrows + 1, ncols, height_ratios=[ph] * nrows + [fh],
+                          hspace=gap / mean_h, wspace=wsp, left=left / fig_w,
+                          right=1.0 - right / fig_w, top=1.0 - top / fig_h,
+                          bottom=bottom / fig_h)
 
     phases = 2.0 * math.pi * np.arange(n_postures) / n_postures
     letters = [chr(ord("a") + i) if i < 26 else str(i + 1) for i in range(n_postures + 1)]
@@ -207,8 +215,9 @@ def plot_results(results, path=None, *, labels=None, colors=None, align=True, di
                 label=f"{labels[j]}: rigid upright")
     for ph in phases:
         ax.axvline(ph * tfac, color="0.9", lw=0.6, zorder=0)
-    for value, lab in (force_lines or []):
-        ax.axhline(value, color="k", lw=0.8, ls="-.", label=lab)
+    for i, (value, lab) in enumerate(force_lines or []):
+        ax.axhline(value, color=("k", "0.45", "0.65")[i % 3], lw=0.9,
+                   ls=("-.", (0, (1, 1.5)), "--")[i % 3], label=lab)
     ax.axhline(0.0, color="0.6", lw=0.5)
     ax.set_xlim(0.0, units["period"])
     ax.set_xlabel(f"t [{units['time_unit']}]", fontsize=8)
@@ -237,7 +246,7 @@ def plot_results(results, path=None, *, labels=None, colors=None, align=True, di
         r0 = results[0]
         p = r0.params
         title = (f"Ca = {p['Ca']:.3g}, B = {p['B']:.3g}, KC = {p['KC']:.3g}, L = {p['L']:.3g}")
-    fig.suptitle(title, fontsize=9.5)
+    fig.suptitle(title, fontsize=9.5, y=1.0 - 0.15 / fig_h, va="top")
     if path is not None:
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)

@@ -18,7 +18,7 @@ from .forcing import Forcing, sinusoid, linear_wave
 from .model import check_groups, dimensionless_groups, RHO_FRESHWATER, GRAVITY
 from ._validate import require_positive
 
-SOLVER_VERSION = "1.0"
+SOLVER_VERSION = "1.1"
 
 #: defaults for a single solve; chosen from the error-vs-run-time study (docs/performance.md)
 DEFAULT_N = 128

@@ -42,10 +42,10 @@ class PartialBuildError(RuntimeError):
 class TableSpec:
     """What a table build computes: its axes and the fixed inputs of every solve."""
 
-    Ca: list = field(default_factory=lambda: list(np.geomspace(1e-2, 1e5, 19)))
-    B: list = field(default_factory=lambda: list(np.geomspace(1e-3, 1e3, 5)))
-    L: list = field(default_factory=lambda: list(np.geomspace(0.1, 100.0, 9)))
-    KC: list = field(default_factory=lambda: list(np.geomspace(3.0, 1000.0, 5)))
+    Ca: list = field(default_factory=lambda: list(np.geomspace(1e-2, 1e5, 37)))
+    B: list = field(default_factory=lambda: list(np.geomspace(1e-3, 1e3, 9)))
+    L: list = field(default_factory=lambda: list(np.geomspace(0.1, 100.0, 17)))
+    KC: list = field(default_factory=lambda: list(np.geomspace(3.0, 1000.0, 9)))
     S: float = 0.03
     rho_ratio: float = 0.9
     n: int = 32
@@ -54,7 +54,7 @@ class TableSpec:
     max_cycles: int = 150
     CF: float = 0.1
     CM: float | None = None  # None: the KC law of blade.coefficients
-    chunk: int = 64
+    chunk: int = 256
 
     def __post_init__(self):
         for name in ("Ca", "B", "L", "KC"):
@@ -351,6 +351,7 @@ def write_table(ds, path):
         if "filled" in out:
             out["filled"] = out["filled"].astype("int8")
         out.to_netcdf(tmp, engine="h5netcdf")
+        os.chmod(tmp, 0o644)  # mkstemp makes it private; a table is meant to be shared
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
@@ -613,3 +614,45 @@ def plot_table(ds=None, path=None, kind="rms", B=None, KC=None):
         fig.savefig(path, dpi=130)
         plt.close(fig)
     return fig
+
+
+def check_accuracy(points=200, seed=1, kind="dissipation", table=None):
+    """Interpolation error of a table against direct solves at random points inside it.
+
+    Points are drawn log-uniformly inside the axes and solved with the table's own fixed inputs
+    (S, rho_ratio, C_F, resolution), so the errors measure the interpolation alone. Returns a
+    dict: ``errors`` (relative, all solved points), ``clean`` (points whose 16 surrounding cells
+    were all solved, not filled), ``failed`` (direct solves that raised).
+    """
+    from .solver import solve, SolverError
+    ds = default() if table is None else table
+    rng = np.random.default_rng(seed)
+    pts = {c: np.exp(rng.uniform(np.log(ds[c].values.min()), np.log(ds[c].values.max()), points))
+           for c in ("Ca", "B", "L", "KC")}
+    est = effective_length(pts["Ca"], pts["B"], pts["L"], pts["KC"], kind=kind, table=ds,
+                           warn=False)
+    errors, clean, failed = [], [], 0
+    filled = ds["filled"].values if "filled" in ds else None
+    for i in range(points):
+        p = {c: pts[c][i] for c in pts}
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                r = solve(p["Ca"], p["B"], p["KC"], p["L"], ds.attrs["S"], ds.attrs["rho_ratio"],
+                          CF=ds.attrs["CF"], n=int(ds.attrs["n"]),
+                          steps_per_period=int(ds.attrs["steps_per_period"]),
+                          tol=float(ds.attrs["tol"]), max_cycles=int(ds.attrs["max_cycles"]))
+        except SolverError:
+            failed += 1
+            continue
+        e = abs(est[i] / r.summary[KINDS[kind]] - 1.0)
+        errors.append(e)
+        cells = []
+        for c in ("Ca", "B", "L", "KC"):
+            ax = ds[c].values
+            j = int(np.clip(np.searchsorted(ax, p[c]) - 1, 0, ax.size - 2))
+            cells.append(slice(j, j + 2))
+        if filled is None or not filled[tuple(cells)].any():
+            clean.append(e)
+    return {"errors": np.array(errors), "clean": np.array(clean), "failed": failed,
+            "points": points}

@@ -225,8 +225,9 @@ def rates(E, wf, sigma, k, h, veg_form, on, cdbn, zb, ztop, nz,
                     continue
                 fac = cosh_cube_factor(k[0], h, zb[c], zt)
                 q = g * k[0] / (2.0 * sigma[0])
-                rv[c, 0] = (2.0 / (3.0 * math.pi)) * cdbn[c, 0] * q * q * q * 8.0 ** 1.5 * sqm0 \
-                    * fac / (3.0 * k[0])
+                # eps / (rho g E) with eps of Dalrymple et al. (1984) and H = sqrt(8 E)
+                rv[c, 0] = (2.0 / (3.0 * math.pi)) * cdbn[c, 0] * q * q * q / g * 8.0 ** 1.5 \
+                    * sqm0 * fac / (3.0 * k[0])
             elif veg_form == 1:
                 zt = min(ztop[c, 0], h)
                 if zt <= zb[c]:
@@ -444,10 +445,14 @@ def point_rates(E, wf, sigma, k, h, veg_form, on, cdbn, zb, ztop, nz=33, brk_mod
     nf = E.size
     on = np.ascontiguousarray(on, dtype=np.uint8)
     ncomp = on.size
-    cdbn = np.ascontiguousarray(np.broadcast_to(np.asarray(cdbn, float).reshape(ncomp, -1),
-                                                (ncomp, nf)))
-    ztop = np.ascontiguousarray(np.broadcast_to(np.asarray(ztop, float).reshape(ncomp, -1),
-                                                (ncomp, nf)))
+    def per_comp(a):
+        a = np.asarray(a, float)
+        if ncomp == 0:
+            return np.zeros((0, nf))
+        return np.ascontiguousarray(np.broadcast_to(a.reshape(ncomp, -1), (ncomp, nf)))
+
+    cdbn = per_comp(cdbn)
+    ztop = per_comp(ztop)
     rv = np.zeros((ncomp, nf))
     rb = np.zeros(nf)
     rf = np.zeros(nf)

@@ -139,8 +139,13 @@ def _call_effective_length(comp, Ca, B, L, KC):
 
     fn = blade.effective_length
     shape = np.broadcast(Ca, L, KC).shape
-    Bv = np.full(shape, B)
-    out = fn(Ca, Bv, L, KC, kind="dissipation", return_extrapolated=True)
+    # the tables cover B >= 0; a blade heavier than water gets B = 0 (buoyancy ignored), as
+    # blade.table.effective_length_dimensional does
+    Bv = np.full(shape, max(B, 0.0))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # extrapolation is reported once per run, see below
+        out = fn(np.broadcast_to(Ca, shape), Bv, np.broadcast_to(L, shape),
+                 np.broadcast_to(KC, shape), kind="dissipation", return_extrapolated=True)
     if isinstance(out, tuple):
         vals, mask = out
     else:  # tolerate an implementation without the mask
@@ -189,25 +194,40 @@ def evaluate(comp, E, plan, nodes):
                             Ca=put(Ca), KC=put(g["KC"]), L=put(g["L"]), B=g["B"],
                             extrapolated=put(mask.astype(float)), per_frequency=per_freq)
 
-    # bulk with a published law
+    # bulk with a published law (canopy.drag_laws): the velocity is the orbital velocity amplitude
+    # of the representative wave at the top of the element; with conditions = "patch-edge"
+    # (default) the value at the seaward edge of the patch is used over the whole patch, as the
+    # laws were fitted (one C_D per experiment); "local" evaluates the law at every node.
     from . import drag_laws
 
-    Re = U * comp.width / plan.nu
-    KC = U * T / comp.width
-    Q = Re / np.maximum(KC, 1e-12) ** 0.76
+    depth = plan.depth[nodes]
+    if comp.law_conditions == "patch-edge":
+        U = np.full(U.shape, U[0])
+        T = np.full(np.shape(T), np.atleast_1d(T)[0])
+        depth = np.full(depth.shape, depth[0])
+    hv = np.minimum(comp.height, depth - comp.base)
     try:
-        cd = np.asarray(drag_laws.evaluate(comp.law, Re=Re, KC=KC, Q=Q), float)
-    except (KeyError, LookupError) as exc:
-        raise ValueError(f"vegetation component {comp.name!r}: drag.law = {comp.law!r} is not a "
-                         f"known law ({exc}). Fix: use a name from canopy.drag_laws") from exc
-    cd = np.broadcast_to(cd, U.shape)
+        cond = drag_laws.conditions_for(comp.law, velocity=np.maximum(U, elements_floor()),
+                                        period=T, width=comp.width, canopy_height=hv,
+                                        depth=depth, nu=plan.nu)
+        res = drag_laws.evaluate(comp.law, warn=False, **cond)
+    except ValueError as exc:
+        raise ValueError(f"vegetation component {comp.name!r}: drag law {comp.law!r} cannot be "
+                         f"evaluated ({exc})") from exc
+    cd = np.broadcast_to(np.asarray(res.cd, float), U.shape).copy()
+    oor = np.broadcast_to(np.asarray(res.out_of_range, bool), U.shape)
     if np.any(~np.isfinite(cd)) or np.any(cd < 0):
-        raise RuntimeError(f"drag law {comp.law!r} gave C_D = {cd.min():.3g}..{cd.max():.3g} for "
-                           f"component {comp.name!r} (Re {Re.min():.3g}-{Re.max():.3g}, KC "
-                           f"{KC.min():.3g}-{KC.max():.3g}): need finite C_D >= 0")
+        raise RuntimeError(f"drag law {comp.law!r} gave C_D = {np.nanmin(cd):.3g}..{np.nanmax(cd):.3g} "
+                           f"for component {comp.name!r}: need finite C_D >= 0")
     le = np.minimum(comp.height, plan.depth[nodes] - comp.base) / comp.height
+    Re = U * comp.width / plan.nu
+    KC = U * np.asarray(T) / comp.width
     return Coefficients(le_l=put(le), cd=put(cd), velocity=_put1(U, nodes, nx), KC=put(KC),
-                        Re=put(Re), per_frequency=False)
+                        Re=put(Re), extrapolated=put(oor.astype(float)), per_frequency=False)
+
+
+def elements_floor():
+    return U_FLOOR
 
 
 def _put1(values, nodes, nx):
@@ -217,14 +237,19 @@ def _put1(values, nodes, nx):
 
 
 def warn_extrapolated(comp, coeffs):
-    """One warning per component when some (x, f) points lie outside the blade table."""
+    """One warning per component when some points lie outside the blade table (effective
+    length) or outside the fitted range of a bulk C_D law."""
     if coeffs.extrapolated is None:
         return
     m = coeffs.extrapolated
     on = np.isfinite(m)
     frac = float(np.mean(m[on] > 0.5)) if np.any(on) else 0.0
     if frac > 0:
+        if comp.drag == "effective-length":
+            what = ("outside the blade effective-length table; l_e/l there comes from the "
+                    f"table's extrapolation (scaling laws). See variable le_extrapolated_{comp.name}")
+        else:
+            what = (f"outside the fitted range of drag law {comp.law!r}; C_D there is "
+                    f"extrapolated. See variable cd_out_of_range_{comp.name}")
         warnings.warn(f"vegetation component {comp.name!r}: {100 * frac:.1f} % of the points lie "
-                      "outside the blade effective-length table; l_e/l there comes from the "
-                      "table's extrapolation (scaling laws). See variable "
-                      f"le_extrapolated_{comp.name}.", CanopyInputWarning, stacklevel=3)
+                      + what + ".", CanopyInputWarning, stacklevel=3)

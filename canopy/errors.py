@@ -22,7 +22,8 @@ class ScenarioError(ValueError):
     def _text(self):
         head = f"{self.file}: " if self.file else ""
         val = "" if self.value is _MISSING else f" = {self.value!r}"
-        fix = f". Fix: {self.fix}" if self.fix else ""
+        fix = self.fix or f"set {self.key} to a valid value (schema: docs/scenarios.md)"
+        fix = f". Fix: {fix}"
         return f"{head}{self.key}{val}: {self.problem}{fix}"
 
     def with_file(self, file):

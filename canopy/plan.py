@@ -206,7 +206,10 @@ class VegetationComponent:
     mode : {"representative", "per-frequency"}
         Effective length from one representative wave (default) or per frequency.
     height_measure : {"hrms", "hs"}
-        Representative wave height used with ``mode = "representative"``.
+        Representative wave height (effective length, ``mode = "representative"``, and laws).
+    law_conditions : {"patch-edge", "local"}
+        Where a bulk C_D law is evaluated: at the seaward edge of the patch (default, as the laws
+        were fitted) or at every node.
     """
 
     name: str
@@ -225,6 +228,7 @@ class VegetationComponent:
     law: str | None = None
     mode: str = "representative"
     height_measure: str = "hrms"
+    law_conditions: str = "patch-edge"
 
     # -- derived
     @property
@@ -417,6 +421,9 @@ def validate_component(comp: VegetationComponent, index=None, bathymetry: Bathym
         if comp.law is not None and not (isinstance(comp.law, str) and comp.law):
             raise ScenarioError(p + "drag.law", comp.law, "must be a law name",
                                 "see canopy.drag_laws for the names")
+        if comp.law_conditions not in ("patch-edge", "local"):
+            raise ScenarioError(p + "drag.conditions", comp.law_conditions, "unknown choice",
+                                "use \"patch-edge\" (default) or \"local\"")
     else:
         if comp.law is not None:
             raise ScenarioError(p + "drag.law", comp.law,
@@ -615,6 +622,10 @@ def make_plan(bathymetry: Bathymetry, waves, vegetation=(), breaking=False, fric
                                 f"duplicates vegetation[{names.index(n)}].name",
                                 "give every component its own name")
 
+    for i, c in enumerate(comps):
+        if c.law is not None:
+            _check_law(i, c.law)
+
     if isinstance(breaking, bool) or breaking is None:
         breaking = BreakingModel() if breaking else None
     if isinstance(friction, bool) or friction is None:
@@ -716,19 +727,49 @@ def make_plan(bathymetry: Bathymetry, waves, vegetation=(), breaking=False, fric
                 meta=dict(meta or {}))
 
 
-def _check_blade_tables(comps):
-    """The effective-length method needs ``blade.effective_length``: fail before any computation
-    if it cannot be imported."""
-    import blade
+def blade_tables_available():
+    """``(True, "")`` if ``blade.effective_length`` can be imported and evaluated (one probe
+    point), else ``(False, reason)``."""
+    import warnings as _w
 
     try:
+        import blade
+
         fn = getattr(blade, "effective_length")
-    except Exception as exc:  # ImportError from the lazy blade.table import, or missing data
+        with _w.catch_warnings():
+            _w.simplefilter("ignore")
+            out = fn(np.array([1.0]), np.array([1.0]), np.array([1.0]), np.array([10.0]),
+                     kind="dissipation")
+        val = np.asarray(out[0] if isinstance(out, tuple) else out, float)
+        if not np.all(np.isfinite(val)):
+            return False, f"the probe l_e/l is {val!r}"
+    except Exception as exc:  # ImportError of blade.table, a missing table file, ...
+        return False, f"{type(exc).__name__}: {exc}"
+    return True, ""
+
+
+def _check_blade_tables(comps):
+    """The effective-length method needs ``blade.effective_length`` (the blade tables): fail before
+    any computation if it cannot be imported or evaluated."""
+    ok, why = blade_tables_available()
+    if not ok:
         i = next(i for i, c in enumerate(comps) if c.drag == "effective-length")
         raise ScenarioError(f"vegetation[{i}].drag.method", "effective-length",
-                            f"the blade effective-length tables are not available ({exc})",
-                            "install/build the blade tables (blade.table), or use "
-                            "drag = { method = \"bulk\", cd = ... } for now") from exc
-    if not callable(fn):
-        raise ScenarioError("vegetation.drag", "effective-length",
-                            "blade.effective_length is not callable", "check the blade package")
+                            f"the blade effective-length tables are not available ({why})",
+                            "build/install the blade tables (see blade.table), or use "
+                            "drag = { method = \"bulk\", cd = ... } for now")
+
+
+def _check_law(index, name):
+    """A bulk C_D law must exist in :mod:`canopy.drag_laws` before anything is computed."""
+    key = f"vegetation[{index}].drag.law"
+    try:
+        from . import drag_laws
+    except ImportError as exc:
+        raise ScenarioError(key, name, f"the drag-law library canopy.drag_laws is not available "
+                            f"({exc})", "use a constant: drag = { method = \"bulk\", cd = 1.0 }") from exc
+    try:
+        drag_laws.get_law(name)
+    except Exception as exc:
+        raise ScenarioError(key, name, f"not a known drag law ({exc})",
+                            "use one of the names in canopy.drag_laws, or a constant cd") from exc

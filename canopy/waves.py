@@ -461,6 +461,8 @@ def read_spectrum(path, format=None, time=0, site=0, freq=None):
                 raise ValueError(f"spectrum file {path}: {dim} index {idx} out of range "
                                  f"(file has {n})")
             da = da.isel({dim: int(idx)})
+    # length-1 dimensions (lat/lon of a single SWAN location, ...) carry no choice
+    da = da.squeeze([d for d in da.dims if d not in ("freq", "dir") and da.sizes[d] == 1])
     if "dir" in da.dims:
         da = da.spec.oned()
     extra = [d for d in da.dims if d != "freq"]

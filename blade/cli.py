@@ -1,0 +1,202 @@
+"""`blade` command line: solve one blade, build/inspect tables, look up effective lengths, and
+validate against the paper. Parses, validates and calls the library; nothing else."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+
+def _add_solve(sub):
+    p = sub.add_parser("solve", help="solve one blade to its periodic state")
+    g = p.add_argument_group("dimensionless form")
+    for name, h in (("--Ca", "Cauchy number"), ("--B", "buoyancy parameter"),
+                    ("--KC", "Keulegan-Carpenter number"), ("--L", "blade length / wave excursion")):
+        g.add_argument(name, type=float, help=h)
+    g.add_argument("--S", type=float, default=0.02, help="slenderness d/b (default 0.02)")
+    g.add_argument("--rho-ratio", type=float, default=1.0, help="blade/water density (default 1)")
+    d = p.add_argument_group("dimensional form (SI units)")
+    for name in ("--length", "--width", "--thickness", "--youngs-modulus", "--density",
+                 "--period", "--velocity"):
+        d.add_argument(name, type=float)
+    d.add_argument("--section", default="flat", help="'flat' (I=bd^3/12), 'curved-hdpe' (bd^3/6) "
+                                                     "or a factor c in I = c b d^3")
+    p.add_argument("--CD", type=float, default=None, help="drag coefficient (default Graham KC law)")
+    p.add_argument("--CM", type=float, default=None, help="added-mass coefficient (default KC law)")
+    p.add_argument("--CF", type=float, default=0.1, help="skin-friction coefficient (default 0.1)")
+    p.add_argument("--n", type=int, default=None, help="segments along the blade")
+    p.add_argument("--steps-per-period", type=int, default=None)
+    p.add_argument("--forcing", default=None, help="netCDF file with u(z, phase), w(z, phase) "
+                                                   "(dimensional form only); default a sinusoid")
+    p.add_argument("--phase-shift", type=float, default=0.0, help="rad, for --forcing")
+    p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    p.add_argument("--plot", default=None, help="write postures and F_x(t) to this PNG")
+    p.add_argument("-o", "--output", default=None, help="write the last cycle to netCDF")
+    p.set_defaults(func=_cmd_solve)
+
+
+def _cmd_solve(a):
+    from . import solver, forcing
+    kw = {"CD": a.CD, "CM": a.CM, "CF": a.CF}
+    if a.n:
+        kw["n"] = a.n
+    if a.steps_per_period:
+        kw["steps_per_period"] = a.steps_per_period
+    dims = [a.length, a.width, a.thickness, a.youngs_modulus, a.density, a.period, a.velocity]
+    if any(v is not None for v in dims):
+        names = ["--length", "--width", "--thickness", "--youngs-modulus", "--density", "--period",
+                 "--velocity"]
+        missing = [n for n, v in zip(names, dims) if v is None]
+        if missing:
+            raise SystemExit(f"blade solve: the dimensional form also needs {', '.join(missing)}")
+        section = a.section
+        try:
+            section = float(section)
+        except ValueError:
+            pass
+        f = None
+        if a.forcing:
+            f = forcing.measured_field(a.forcing, a.length, phase_shift=a.phase_shift)
+        res = solver.solve_dimensional(*dims, section=section, forcing=f, **kw)
+    else:
+        missing = [n for n, v in (("--Ca", a.Ca), ("--B", a.B), ("--KC", a.KC), ("--L", a.L))
+                   if v is None]
+        if missing:
+            raise SystemExit(f"blade solve: give {', '.join(missing)} (or the dimensional form)")
+        res = solver.solve(a.Ca, a.B, a.KC, a.L, a.S, a.rho_ratio, **kw)
+    if a.output:
+        _write_atomic(res.to_dataset(), a.output)
+    if a.plot:
+        res.plot(a.plot)
+    if a.json:
+        print(json.dumps(res.summary))
+    else:
+        for k, v in res.summary.items():
+            print(f"{k:>24}: {v:.6g}" if isinstance(v, float) else f"{k:>24}: {v}")
+    return 0
+
+
+def _write_atomic(ds, path):
+    import os
+    import tempfile
+    from pathlib import Path
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".", suffix=".nc.tmp")
+    os.close(fd)
+    try:
+        ds.to_netcdf(tmp, engine="h5netcdf")
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def _add_table(sub):
+    p = sub.add_parser("table", help="build or inspect effective-length tables")
+    tsub = p.add_subparsers(dest="table_cmd", required=True)
+    b = tsub.add_parser("build", help="build a table (resumes an interrupted build)")
+    for ax, (lo, hi, n) in {"Ca": (1e-2, 1e5, 37), "B": (1e-3, 1e3, 9), "L": (0.1, 100, 17),
+                            "KC": (3, 1000, 9)}.items():
+        b.add_argument(f"--{ax}-min", type=float, default=lo)
+        b.add_argument(f"--{ax}-max", type=float, default=hi)
+        b.add_argument(f"--{ax}-points", type=int, default=n)
+    b.add_argument("--S", type=float, default=0.03)
+    b.add_argument("--rho-ratio", type=float, default=0.9)
+    b.add_argument("--n", type=int, default=32)
+    b.add_argument("--steps-per-period", type=int, default=60)
+    b.add_argument("--workers", type=int, default=None)
+    b.add_argument("--scheduler", default=None, help="dask.distributed scheduler address")
+    b.add_argument("-o", "--output", required=True)
+    b.set_defaults(func=_cmd_table_build)
+    i = tsub.add_parser("info", help="summarise a table file")
+    i.add_argument("path")
+    i.set_defaults(func=_cmd_table_info)
+    pl = tsub.add_parser("plot", help="l_e/l against Ca L coloured by L, with the paper's fits")
+    pl.add_argument("path", nargs="?", default=None, help="table file (default: shipped)")
+    pl.add_argument("-o", "--output", required=True)
+    pl.add_argument("--kind", default="rms", choices=["rms", "max", "dissipation"])
+    pl.set_defaults(func=_cmd_table_plot)
+
+
+def _cmd_table_build(a):
+    import numpy as np
+    from .table import TableSpec, build, info
+    axes = {ax: list(np.geomspace(getattr(a, f"{ax}_min"), getattr(a, f"{ax}_max"),
+                                  getattr(a, f"{ax}_points"))) for ax in ("Ca", "B", "L", "KC")}
+    spec = TableSpec(**axes, S=a.S, rho_ratio=a.rho_ratio, n=a.n,
+                     steps_per_period=a.steps_per_period)
+    ds = build(a.output, spec, workers=a.workers, scheduler=a.scheduler)
+    print(info(ds))
+    return 0
+
+
+def _cmd_table_info(a):
+    from .table import open_table, info
+    print(info(open_table(a.path)))
+    return 0
+
+
+def _cmd_table_plot(a):
+    from .table import open_table, plot_table
+    plot_table(open_table(a.path) if a.path else None, a.output, kind=a.kind)
+    print(f"wrote {a.output}")
+    return 0
+
+
+def _add_lookup(sub):
+    p = sub.add_parser("lookup", help="effective length l_e/l from the shipped table")
+    for name in ("--Ca", "--B", "--L", "--KC"):
+        p.add_argument(name, type=float, required=True)
+    p.add_argument("--kind", default="dissipation", choices=["dissipation", "rms", "max"])
+    p.add_argument("--table", default=None, help="table file (default: shipped)")
+    p.add_argument("--direct", action="store_true", help="solve instead of interpolating")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=_cmd_lookup)
+
+
+def _cmd_lookup(a):
+    import warnings
+    from .table import effective_length, open_table
+    tab = open_table(a.table) if a.table else None
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        v, ext = effective_length(a.Ca, a.B, a.L, a.KC, kind=a.kind, table=tab,
+                                  method="direct" if a.direct else "table",
+                                  return_extrapolated=True)
+    out = {"Ca": a.Ca, "B": a.B, "L": a.L, "KC": a.KC, "kind": a.kind, "le": float(v),
+           "extrapolated": bool(ext)}
+    if a.json:
+        print(json.dumps(out))
+    else:
+        print(f"l_e/l ({a.kind}) = {float(v):.5g}" + ("  [outside the table: scaling-law "
+                                                      "extrapolation]" if ext else ""))
+    return 0
+
+
+def build_parser():
+    p = argparse.ArgumentParser(prog="blade", description="Flexible-blade dynamics in waves "
+                                "(Luhar & Nepf 2016) and effective-length tables.")
+    sub = p.add_subparsers(dest="cmd", required=True)
+    _add_solve(sub)
+    _add_table(sub)
+    _add_lookup(sub)
+    try:
+        from .validation import register
+        register(sub)
+    except ImportError:
+        pass
+    return p
+
+
+def main(argv=None):
+    p = build_parser()
+    a = p.parse_args(argv)
+    try:
+        return a.func(a)
+    except (ValueError, FileNotFoundError) as exc:
+        print(f"blade {a.cmd}: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,101 @@
+"""Figures of a transect run (matplotlib, Agg canvas: no display needed, pyplot state untouched)."""
+from __future__ import annotations
+
+import numpy as np
+
+_SOURCES = (("vegetation", "vegetation", "tab:green"), ("breaking", "breaking", "tab:blue"),
+            ("friction", "bottom friction", "tab:brown"))
+
+
+def _runs(mask):
+    """Index ranges ``(i0, i1)`` (inclusive) where ``mask`` is true."""
+    m = np.asarray(mask, bool)
+    if not m.any():
+        return []
+    d = np.diff(np.concatenate([[0], m.astype(int), [0]]))
+    return list(zip(np.flatnonzero(d == 1), np.flatnonzero(d == -1) - 1))
+
+
+def components(ds):
+    return [v[len("present_"):] for v in ds.data_vars if v.startswith("present_")]
+
+
+def plot_transect(ds, title=None):
+    """Wave height over the transect, the dissipation split by source, and the bathymetry with the
+    vegetation patches shaded. Returns a :class:`matplotlib.figure.Figure`."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    x = ds["x"].values
+    fig = Figure(figsize=(8.0, 8.0), layout="constrained")
+    FigureCanvasAgg(fig)
+    ax_h, ax_d, ax_b = fig.subplots(3, 1, sharex=True, height_ratios=[1.2, 1.0, 0.9])
+    comps = components(ds)
+    cmap = [f"C{i + 2}" for i in range(len(comps))]
+    for ax in (ax_h, ax_d, ax_b):
+        for j, name in enumerate(comps):
+            for i0, i1 in _runs(ds[f"present_{name}"].values):
+                ax.axvspan(x[i0], x[i1], color=cmap[j], alpha=0.12, lw=0)
+
+    if "hs" in ds:
+        ax_h.plot(x, ds["hs"], color="k", label="$H_s$")
+        ax_h.plot(x, ds["hrms"], color="0.5", ls="--", label="$H_{rms}$")
+        ax_h.set_ylabel("wave height [m]")
+    else:
+        ax_h.plot(x, ds["height"], color="k", label="$H$")
+        ax_h.set_ylabel("wave height [m]")
+    ax_h.legend(loc="upper right", fontsize=8)
+    ax_h.set_ylim(bottom=0)
+    ax_h.grid(alpha=0.3)
+    ax_h.set_title(title or ds.attrs.get("title", "canopy transect"), fontsize=10)
+
+    any_d = False
+    for key, label, color in _SOURCES:
+        v = f"dissipation_{key}"
+        if v in ds:
+            ax_d.plot(x, ds[v], color=color, label=label)
+            any_d = True
+    if len(comps) > 1:
+        for j, name in enumerate(comps):
+            ax_d.plot(x, ds[f"dissipation_vegetation_{name}"], color=cmap[j], ls=":", lw=1,
+                      label=f"  {name}")
+    if any_d:
+        ax_d.legend(loc="upper right", fontsize=8)
+    else:
+        ax_d.text(0.5, 0.5, "no active sinks", transform=ax_d.transAxes, ha="center", va="center")
+    ax_d.set_ylabel("dissipation [W m$^{-2}$]")
+    ax_d.grid(alpha=0.3)
+    ax_d.set_title("active terms: " + ds.attrs.get("active_terms", "?"), fontsize=8, loc="left")
+
+    depth = ds["depth"].values
+    ax_b.fill_between(x, -depth, -depth.max() * 1.1, color="tan", alpha=0.8, lw=0)
+    ax_b.plot(x, -depth, color="saddlebrown", lw=1)
+    ax_b.axhline(0.0, color="tab:blue", lw=0.8)
+    for j, name in enumerate(comps):
+        le = ds.get(f"le_l_{name}")
+        if le is None:
+            continue
+        if "freq" in le.dims:
+            le = le.mean("freq")
+        pres = ds[f"present_{name}"]
+        on = pres.values.astype(bool)
+        height = float(pres.attrs.get("element_height_m", np.nan))
+        base = float(pres.attrs.get("base_m", 0.0))
+        if not np.isfinite(height):
+            continue
+        top = np.where(on, -depth + base + np.nan_to_num(le.values) * height, np.nan)
+        bot = np.where(on, -depth + base, np.nan)
+        ax_b.fill_between(x, bot, top, color=cmap[j], alpha=0.6, lw=0, label=name)
+    if comps:
+        ax_b.legend(loc="lower right", fontsize=8)
+    ax_b.set_ylabel("elevation [m]")
+    ax_b.set_xlabel("x [m]")
+    ax_b.set_ylim(-depth.max() * 1.1, max(0.1 * depth.max(), 0.0) + 0.05 * depth.max())
+    return fig
+
+
+def save_transect_plot(ds, path, title=None):
+    """Render :func:`plot_transect` and save it atomically to ``path``."""
+    from .output import save_figure
+
+    return save_figure(plot_transect(ds, title), path)

@@ -1,0 +1,381 @@
+"""Scenario files (TOML) -> validated :class:`canopy.plan.Plan`.
+
+The schema is documented in ``docs/scenarios.md``. Every error is a
+:class:`canopy.errors.ScenarioError` whose message names the file, the key path (e.g.
+``vegetation[1].youngs_modulus``), the value and the fix; suspicious-but-possible values give a
+:class:`canopy.errors.CanopyInputWarning` worded the same way. Nothing is computed and nothing is
+written before the whole scenario is valid.
+"""
+from __future__ import annotations
+
+import difflib
+import math
+import tomllib
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from . import waves as W
+from .errors import MISSING, CanopyInputWarning, ScenarioError
+from .plan import (NU_WATER, RHO_SEAWATER, Bathymetry, BreakingModel, FrictionModel,
+                   VegetationComponent, make_plan)
+
+__all__ = ["load_scenario", "parse_scenario", "read_profile_csv"]
+
+TOP_KEYS = ("title", "description", "waves", "transect", "vegetation", "physics", "numerics")
+WAVE_TYPES = ("monochromatic", "jonswap", "tma", "pierson-moskowitz", "file")
+WAVE_KEYS = {
+    "monochromatic": ("type", "height", "period"),
+    "jonswap": ("type", "hs", "tp", "gamma", "sigma_a", "sigma_b", "frequencies"),
+    "tma": ("type", "hs", "tp", "gamma", "sigma_a", "sigma_b", "depth", "frequencies"),
+    "pierson-moskowitz": ("type", "hs", "tp", "frequencies"),
+    "file": ("type", "path", "format", "time", "site", "frequencies"),
+}
+VEG_KEYS = ("name", "x", "density", "height", "width", "base", "thickness", "youngs_modulus",
+            "flexural_rigidity", "material_density", "cross_section", "drag")
+DRAG_KEYS = {"bulk": ("method", "cd", "law", "conditions", "wave_height"),
+             "effective-length": ("method", "cd", "mode", "wave_height")}
+
+
+def _suggest(key, allowed):
+    close = difflib.get_close_matches(key, list(allowed), n=1)
+    return f"did you mean {close[0]!r}? " if close else ""
+
+
+def _check_keys(table, allowed, path):
+    for key in table:
+        if key not in allowed:
+            raise ScenarioError(f"{path}.{key}" if path else key, table[key], "unknown key",
+                                f"{_suggest(key, allowed)}valid keys here: {', '.join(allowed)}")
+
+
+def _table(parent, key, path, required=True):
+    full = f"{path}.{key}" if path else key
+    if key not in parent:
+        if required:
+            raise ScenarioError(full, MISSING, "missing table", f"add a [{full}] table")
+        return None
+    t = parent[key]
+    if not isinstance(t, dict):
+        raise ScenarioError(full, t, "must be a table", f"write it as [{full}] with key = value lines")
+    return t
+
+
+def _number(table, key, path, required=True, default=None, lo=None, hi=None, lo_open=True,
+            unit="", fix=""):
+    full = f"{path}.{key}"
+    if key not in table:
+        if required:
+            raise ScenarioError(full, MISSING, "missing", fix or f"add {key} = <number{' in ' + unit if unit else ''}>")
+        return default
+    v = table[key]
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise ScenarioError(full, v, "must be a number", fix or f"write {key} = <number{' in ' + unit if unit else ''}>")
+    v = float(v)
+    if not math.isfinite(v):
+        raise ScenarioError(full, v, "must be finite", fix or "give a finite number")
+    if lo is not None and (v <= lo if lo_open else v < lo):
+        rng = f"{'>' if lo_open else '>='} {lo:g}{' ' + unit if unit else ''}"
+        raise ScenarioError(full, v, f"must be {rng}", fix or f"give {key} {rng}")
+    if hi is not None and v > hi:
+        rng = f"<= {hi:g}{' ' + unit if unit else ''}"
+        raise ScenarioError(full, v, f"must be {rng}", fix or f"give {key} {rng}")
+    return v
+
+
+def _string(table, key, path, choices=None, required=True, default=None):
+    full = f"{path}.{key}"
+    if key not in table:
+        if required:
+            hint = f"one of {list(choices)}" if choices else "a string"
+            raise ScenarioError(full, MISSING, "missing", f"add {key} = {hint}")
+        return default
+    v = table[key]
+    if not isinstance(v, str):
+        raise ScenarioError(full, v, "must be a string", f"write {key} = \"...\"")
+    if choices is not None and v not in choices:
+        raise ScenarioError(full, v, "not a valid choice",
+                            f"{_suggest(v, choices)}use one of {list(choices)}")
+    return v
+
+
+def _integer(table, key, path, default, lo):
+    full = f"{path}.{key}"
+    if key not in table:
+        return default
+    v = table[key]
+    if isinstance(v, bool) or not isinstance(v, int) or v < lo:
+        raise ScenarioError(full, v, f"must be an integer >= {lo}", f"write {key} = <integer>")
+    return v
+
+
+def _number_list(table, key, path, minlen=1):
+    full = f"{path}.{key}"
+    if key not in table:
+        raise ScenarioError(full, MISSING, "missing", f"add {key} = [ ... ]")
+    v = table[key]
+    if not isinstance(v, list) or len(v) < minlen:
+        raise ScenarioError(full, v, f"must be a list of at least {minlen} numbers",
+                            f"write {key} = [a, b, ...]")
+    for i, item in enumerate(v):
+        if isinstance(item, bool) or not isinstance(item, (int, float)) or not math.isfinite(item):
+            raise ScenarioError(f"{full}[{i}]", item, "must be a finite number",
+                                f"write {key} as a list of numbers")
+    return [float(a) for a in v]
+
+
+# --------------------------------------------------------------------------------------------
+def read_profile_csv(path, key="transect.file"):
+    """Depth profile from a CSV with a header holding columns ``x`` and ``depth`` (m); other
+    columns are ignored. Returns a :class:`Bathymetry`."""
+    import pandas as pd
+
+    path = Path(path)
+    if not path.exists():
+        raise ScenarioError(key, str(path), "file not found",
+                            "give the CSV path relative to the scenario file")
+    try:
+        df = pd.read_csv(path, comment="#", skipinitialspace=True)
+    except Exception as exc:
+        raise ScenarioError(key, str(path), f"cannot be read as CSV ({exc})",
+                            "a header line 'x,depth' then one row per point") from exc
+    cols = {c.strip().lower(): c for c in df.columns}
+    for need in ("x", "depth"):
+        if need not in cols:
+            raise ScenarioError(key, str(path), f"has no column {need!r} (columns: {list(df.columns)})",
+                                "a header line 'x,depth' (x in m, depth in m, positive down)")
+    x = pd.to_numeric(df[cols["x"]], errors="coerce").to_numpy(float)
+    d = pd.to_numeric(df[cols["depth"]], errors="coerce").to_numpy(float)
+    for name, a in (("x", x), ("depth", d)):
+        bad = np.flatnonzero(~np.isfinite(a))
+        if bad.size:
+            row = int(bad[0]) + 2  # header is line 1
+            raise ScenarioError(f"{key} ({path.name}) line {row}", df.iloc[bad[0]].to_dict(),
+                                f"column {name} is not a number", "fix or remove that row")
+    return Bathymetry(x, d, source=f"{path.name}", key=f"{key} ({path.name})")
+
+
+def _bathymetry(t, base_dir):
+    _check_keys(t, ("x", "depth", "file", "dx"), "transect")
+    if "file" in t:
+        if "x" in t or "depth" in t:
+            raise ScenarioError("transect.file", t["file"], "given together with transect.x/depth",
+                                "give either the points (x, depth) or a CSV file, not both")
+        if not isinstance(t["file"], str):
+            raise ScenarioError("transect.file", t["file"], "must be a path string", "")
+        return read_profile_csv(base_dir / t["file"])
+    x = _number_list(t, "x", "transect", 2)
+    d = _number_list(t, "depth", "transect", 1)
+    return Bathymetry(x, d)
+
+
+def _frequencies(w, tp, path="waves"):
+    spec = w.get("frequencies")
+    if spec is None:
+        if tp is None:
+            return None
+        fr = W.default_frequency_range(tp)
+    else:
+        if not isinstance(spec, dict):
+            raise ScenarioError(f"{path}.frequencies", spec, "must be a table",
+                                "frequencies = { min = 0.15, max = 4.5, count = 48, spacing = \"log\" }")
+        _check_keys(spec, ("min", "max", "count", "spacing"), f"{path}.frequencies")
+        fr = W.default_frequency_range(tp) if tp is not None else {"spacing": "log", "count": 48}
+        p = f"{path}.frequencies"
+        if tp is None and ("min" not in spec or "max" not in spec):
+            raise ScenarioError(p, spec, "needs min and max for a spectrum read from file", "")
+        fr["min"] = _number(spec, "min", p, False, fr.get("min"), lo=0.0, unit="Hz")
+        fr["max"] = _number(spec, "max", p, False, fr.get("max"), lo=0.0, unit="Hz")
+        fr["count"] = _integer(spec, "count", p, fr["count"], 3)
+        fr["spacing"] = _string(spec, "spacing", p, ("log", "linear"), False, fr["spacing"])
+        if fr["max"] <= fr["min"]:
+            raise ScenarioError(f"{p}.max", fr["max"], f"must exceed min = {fr['min']:g} Hz",
+                                "swap min and max")
+        if fr["count"] > 2000:
+            raise ScenarioError(f"{p}.count", fr["count"], "more than 2000 frequencies", "use <= 256")
+    if tp is not None and not (fr["min"] < 1.0 / tp < fr["max"]):
+        raise ScenarioError(f"{path}.frequencies", fr,
+                            f"the peak frequency 1/tp = {1 / tp:.4g} Hz lies outside [min, max]",
+                            "widen the range (default: 0.5/tp to 5/tp)")
+    return W.frequency_grid(fr["min"], fr["max"], fr["count"], fr["spacing"])
+
+
+def _waves(w, base_dir, depth0):
+    typ = _string(w, "type", "waves", WAVE_TYPES)
+    _check_keys(w, WAVE_KEYS[typ], "waves")
+    if typ == "monochromatic":
+        H = _number(w, "height", "waves", lo=0.0, unit="m", fix="wave height in m")
+        T = _number(w, "period", "waves", lo=0.0, unit="s", fix="wave period in s")
+        _check_height_period(H, T, "height", "period")
+        return W.Monochromatic(H, T)
+    if typ == "file":
+        p = _string(w, "path", "waves")
+        fmt = _string(w, "format", "waves", ("swan", "ww3", "netcdf"), required=False)
+        path = base_dir / p
+        if not path.exists():
+            raise ScenarioError("waves.path", p, f"file not found ({path})",
+                                "give the spectrum file path relative to the scenario file")
+        if fmt is None and W.guess_spectrum_format(path) is None:
+            raise ScenarioError("waves.format", MISSING,
+                                f"cannot tell the format of {path.name} from its suffix",
+                                "add format = \"swan\", \"ww3\" or \"netcdf\"")
+        freq = _frequencies(w, None) if "frequencies" in w else None
+        try:
+            return W.read_spectrum(path, fmt, _integer(w, "time", "waves", 0, 0),
+                                   _integer(w, "site", "waves", 0, 0), freq)
+        except (ValueError, FileNotFoundError) as exc:
+            raise ScenarioError("waves.path", p, str(exc), "check the file and format") from exc
+    hs = _number(w, "hs", "waves", lo=0.0, unit="m", fix="significant wave height in m")
+    tp = _number(w, "tp", "waves", lo=0.0, unit="s", fix="peak period in s")
+    _check_height_period(hs, tp, "hs", "tp")
+    freq = _frequencies(w, tp)
+    if typ == "pierson-moskowitz":
+        return W.pierson_moskowitz_spectrum(freq, hs, tp)
+    gamma = _number(w, "gamma", "waves", False, 3.3, lo=1.0, lo_open=False, hi=20.0,
+                    fix="JONSWAP peak enhancement, 1 to 7 (3.3 mean JONSWAP)")
+    sa = _number(w, "sigma_a", "waves", False, 0.07, lo=0.0, hi=1.0)
+    sb = _number(w, "sigma_b", "waves", False, 0.09, lo=0.0, hi=1.0)
+    if typ == "jonswap":
+        return W.jonswap_spectrum(freq, hs, tp, gamma, sa, sb)
+    dep = _number(w, "depth", "waves", False, depth0, lo=0.0, unit="m")
+    return W.tma_spectrum(freq, hs, tp, dep, gamma, sa, sb)
+
+
+def _check_height_period(H, T, hk, tk):
+    if H > 30.0:
+        raise ScenarioError(f"waves.{hk}", H, "higher than 30 m", "wave heights are in m (10 cm = 0.1)")
+    if T > 60.0:
+        raise ScenarioError(f"waves.{tk}", T, "longer than 60 s (not wind waves)", "periods are in s")
+    if T < 0.1:
+        raise ScenarioError(f"waves.{tk}", T, "shorter than 0.1 s", "periods are in s")
+
+
+def _vegetation(entries):
+    if not isinstance(entries, list):
+        raise ScenarioError("vegetation", entries, "must be an array of tables",
+                            "write each component as a [[vegetation]] block")
+    comps = []
+    for i, v in enumerate(entries):
+        p = f"vegetation[{i}]"
+        if not isinstance(v, dict):
+            raise ScenarioError(p, v, "must be a table", "write it as a [[vegetation]] block")
+        _check_keys(v, VEG_KEYS, p)
+        name = _string(v, "name", p)
+        x = _number_list(v, "x", p, 2)
+        if len(x) != 2:
+            raise ScenarioError(f"{p}.x", v["x"], "must be [start, end]", "give two numbers in m")
+        drag = _table(v, "drag", p)
+        method = _string(drag, "method", f"{p}.drag", ("bulk", "effective-length"))
+        _check_keys(drag, DRAG_KEYS[method], f"{p}.drag")
+        cd = _number(drag, "cd", f"{p}.drag", False, None, lo=0.0, lo_open=False, hi=50.0)
+        law = _string(drag, "law", f"{p}.drag", required=False) if method == "bulk" else None
+        mode = _string(drag, "mode", f"{p}.drag", ("representative", "per-frequency"), False,
+                       "representative")
+        hm = _string(drag, "wave_height", f"{p}.drag", ("hrms", "hs"), False, "hrms")
+        lc = _string(drag, "conditions", f"{p}.drag", ("patch-edge", "local"), False, "patch-edge")
+
+        def opt(key, unit, p=p, v=v):
+            return _number(v, key, p, False, None, lo=0.0, unit=unit)
+
+        comps.append(VegetationComponent(
+            name=name, x=(x[0], x[1]),
+            density=_number(v, "density", p, lo=0.0, unit="m-2", fix="elements per m2"),
+            height=_number(v, "height", p, lo=0.0, unit="m", fix="element (blade) length in m"),
+            width=_number(v, "width", p, lo=0.0, unit="m", fix="frontal width in m"),
+            base=_number(v, "base", p, False, 0.0, lo=0.0, lo_open=False, unit="m"),
+            thickness=opt("thickness", "m"), youngs_modulus=opt("youngs_modulus", "Pa"),
+            flexural_rigidity=opt("flexural_rigidity", "N m2"),
+            material_density=opt("material_density", "kg m-3"),
+            cross_section=_string(v, "cross_section", p, ("flat", "cylinder"), False, "flat"),
+            drag=method, cd=cd, law=law, mode=mode, height_measure=hm,
+            law_conditions=lc))
+    return comps
+
+
+def _physics(ph):
+    if ph is None:
+        ph = {}
+    _check_keys(ph, ("breaking", "friction", "vegetation_form", "water_density",
+                     "kinematic_viscosity"), "physics")
+    brk = ph.get("breaking", False)
+    if isinstance(brk, dict):
+        _check_keys(brk, ("model", "alpha", "gamma", "B", "weighting", "always"), "physics.breaking")
+        model = _string(brk, "model", "physics.breaking", ("battjes-janssen", "thornton-guza"),
+                        False, "battjes-janssen")
+        always = brk.get("always", False)
+        if not isinstance(always, bool):
+            raise ScenarioError("physics.breaking.always", always, "must be true or false", "")
+        brk = BreakingModel(model=model,
+                            alpha=_number(brk, "alpha", "physics.breaking", False, 1.0, lo=0.0),
+                            gamma=_number(brk, "gamma", "physics.breaking", False, None, lo=0.0),
+                            B=_number(brk, "B", "physics.breaking", False, 1.0, lo=0.0),
+                            weighting=_string(brk, "weighting", "physics.breaking",
+                                              ("power", "bounded"), False, "power"),
+                            always=always)
+    elif not isinstance(brk, bool):
+        raise ScenarioError("physics.breaking", brk, "must be true, false or a table",
+                            "breaking = true (Battjes-Janssen) or breaking = { model = \"thornton-guza\" }")
+    fr = ph.get("friction", False)
+    if isinstance(fr, dict):
+        _check_keys(fr, ("model", "cf", "roughness"), "physics.friction")
+        fr = FrictionModel(model=_string(fr, "model", "physics.friction", ("jonswap", "madsen"),
+                                         False, "jonswap"),
+                           cf=_number(fr, "cf", "physics.friction", False, 0.038, lo=0.0),
+                           roughness=_number(fr, "roughness", "physics.friction", False, 0.05, lo=0.0))
+    elif not isinstance(fr, bool):
+        raise ScenarioError("physics.friction", fr, "must be true, false or a table",
+                            "friction = true (JONSWAP) or friction = { model = \"madsen\", roughness = 0.05 }")
+    form = _string(ph, "vegetation_form", "physics",
+                   ("auto", "dalrymple", "mendez-losada", "jacobsen"), False, "auto")
+    rho = _number(ph, "water_density", "physics", False, RHO_SEAWATER, lo=0.0, unit="kg m-3")
+    nu = _number(ph, "kinematic_viscosity", "physics", False, NU_WATER, lo=0.0, unit="m2 s-1")
+    return brk, fr, form, rho, nu
+
+
+def parse_scenario(data, file="<scenario>", base_dir=None):
+    """Validate a parsed TOML document ``data`` and build the plan (errors name ``file``)."""
+    base_dir = Path(base_dir) if base_dir is not None else Path(".")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", CanopyInputWarning)
+        try:
+            plan = _parse(data, base_dir, file)
+        except ScenarioError as err:
+            raise err.with_file(file) from None
+    for w in caught:
+        if issubclass(w.category, CanopyInputWarning):
+            warnings.warn(f"{file}: {w.message}", CanopyInputWarning, stacklevel=3)
+        else:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    return plan
+
+
+def _parse(data, base_dir, file):
+    if not isinstance(data, dict):
+        raise ScenarioError("<document>", type(data).__name__, "not a TOML table", "")
+    _check_keys(data, TOP_KEYS, "")
+    bathy = _bathymetry(_table(data, "transect", ""), base_dir)
+    t = data["transect"]
+    dx = _number(t, "dx", "transect", False, None, lo=0.0, unit="m")
+    waves = _waves(_table(data, "waves", ""), base_dir, float(bathy.depth[0]))
+    comps = _vegetation(data.get("vegetation", []))
+    brk, fr, form, rho, nu = _physics(_table(data, "physics", "", required=False))
+    numerics = _table(data, "numerics", "", required=False)
+    meta = {"scenario": str(file)}
+    if "title" in data:
+        meta["title"] = str(data["title"])
+    return make_plan(bathy, waves, comps, breaking=brk, friction=fr, dx=dx,
+                     vegetation_form=form, rho=rho, nu=nu, numerics=numerics, meta=meta)
+
+
+def load_scenario(path):
+    """Read and validate a scenario TOML file; returns a :class:`canopy.plan.Plan`."""
+    path = Path(path)
+    if not path.exists():
+        raise ScenarioError("scenario", str(path), "file not found", "check the path")
+    try:
+        with open(path, "rb") as fh:
+            data = tomllib.load(fh)
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError("<TOML syntax>", MISSING, str(exc), "fix the TOML syntax", file=str(path)) from None
+    return parse_scenario(data, file=str(path), base_dir=path.parent)

@@ -1,0 +1,118 @@
+"""Effective-length tables: build/resume, shipped table sanity and accuracy, lookup API."""
+import warnings
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import blade
+from blade import table as T
+
+SMALL = dict(Ca=[0.1, 3.0, 100.0], B=[0.01, 10.0], L=[0.5, 5.0], KC=[10.0, 100.0], n=24,
+             steps_per_period=48, chunk=4)
+
+
+def test_resume_computes_only_missing_points_and_matches_a_fresh_build(tmp_path, monkeypatch):
+    spec = T.TableSpec(**SMALL)
+    out = tmp_path / "t.nc"
+    assert T.build(out, spec, workers=1, progress=False, max_chunks=2) is None  # "interrupted"
+    assert not out.exists()
+    solved = []
+    real = T._solve_chunk
+
+    def counting(args):
+        solved.append(len(args[1]))
+        return real(args)
+
+    monkeypatch.setattr(T, "_solve_chunk", counting)
+    resumed = T.build(out, spec, workers=1, progress=False)
+    npts = int(np.prod(spec.shape))
+    assert sum(solved) == npts - 2 * spec.chunk  # only the missing chunks were solved
+    fresh = T.build(tmp_path / "fresh.nc", spec, workers=1, progress=False)
+    for v in T.VARIABLES:
+        np.testing.assert_array_equal(resumed[v].values, fresh[v].values)
+    assert not (tmp_path / "t.nc.partial").exists()
+    reopened = T.open_table(out)
+    assert reopened.attrs["S"] == spec.S and reopened.attrs["fingerprint"] == spec.fingerprint()
+
+
+def test_mismatched_partial_build_is_reported(tmp_path):
+    out = tmp_path / "t.nc"
+    T.build(out, T.TableSpec(**SMALL), workers=1, progress=False, max_chunks=1)
+    other = T.TableSpec(**{**SMALL, "S": 0.05})
+    with pytest.raises(T.PartialBuildError, match="different settings"):
+        T.build(out, other, workers=1, progress=False)
+
+
+def test_corrupt_chunk_is_reported_and_recomputed(tmp_path):
+    out = tmp_path / "t.nc"
+    spec = T.TableSpec(**SMALL)
+    T.build(out, spec, workers=1, progress=False, max_chunks=2)
+    chunk = sorted((tmp_path / "t.nc.partial").glob("chunk_*.npz"))[0]
+    chunk.write_bytes(b"not a numpy file")
+    with pytest.warns(RuntimeWarning, match="corrupt"):
+        ds = T.build(out, spec, workers=1, progress=False)
+    fresh = T.build(tmp_path / "fresh.nc", spec, workers=1, progress=False)
+    np.testing.assert_array_equal(ds.le_rms.values, fresh.le_rms.values)
+
+
+def test_default_table_is_physical_and_complete():
+    ds = T.default()
+    for c in ("Ca", "B", "L", "KC"):
+        assert c in ds.coords
+    for v in ("le_rms", "le_max", "le_dissipation", "tip_excursion"):
+        assert v in ds and np.all(np.isfinite(ds[v].values)), v
+    for v in ("le_rms", "le_max", "le_dissipation"):
+        a = ds[v].values
+        assert a.min() > 0
+    assert "S" in ds.attrs and "rho_ratio" in ds.attrs
+    # near-rigid corner: l_e/l -> 1 (Ca L << 1, moderate KC)
+    rigid = ds.le_rms.sel(Ca=ds.Ca[0], L=ds.L[0]).values
+    np.testing.assert_allclose(rigid, 1.0, atol=0.03)
+    # le_rms stays at or below ~1.2 except in the inertia-dominated KC = 3 corner (docs/tables.md)
+    assert float(ds.le_rms.where(ds.KC > 5).max()) <= 1.25
+
+
+def test_lookup_broadcasts_numpy_and_xarray_and_flags_extrapolation():
+    Ca = np.array([[1.0], [100.0]])
+    out = blade.effective_length(Ca, 1.0, np.array([0.5, 2.0, 8.0]), 20.0)
+    assert out.shape == (2, 3) and np.all(np.isfinite(out))
+    assert np.all(out[1] < out[0])  # more flexible -> shorter effective length
+    da = xr.DataArray(np.geomspace(1, 1e4, 5), dims="x")
+    res = blade.effective_length(da, 1.0, 3.0, 50.0, kind="rms")
+    assert isinstance(res, xr.DataArray) and res.dims == ("x",)
+    with pytest.warns(T.ExtrapolationWarning):
+        v, ext = blade.effective_length(np.array([10.0, 1e7]), 1.0, 3.0, 50.0,
+                                        return_extrapolated=True)
+    assert list(ext) == [False, True]
+    # continued with the (Ca L)^(-1/4) law beyond Ca_max at L = 3
+    edge = blade.effective_length(float(T.default().Ca.max()), 1.0, 3.0, 50.0, warn=False)
+    np.testing.assert_allclose(v[1], edge * (1e7 / float(T.default().Ca.max())) ** -0.25,
+                               rtol=1e-9)
+
+
+def test_lookup_rejects_bad_input():
+    with pytest.raises(ValueError, match="Ca"):
+        blade.effective_length(-1.0, 1.0, 1.0, 10.0)
+    with pytest.raises(ValueError, match="B"):
+        blade.effective_length(1.0, -1.0, 1.0, 10.0)
+    with pytest.raises(ValueError, match="kind"):
+        blade.effective_length(1.0, 1.0, 1.0, 10.0, kind="mean")
+
+
+def test_shipped_table_accuracy_on_a_small_random_sample():
+    """Interpolation error against direct solves at the table's own settings (the full 200-point
+    figure is in docs/tables.md, from benchmarks/table_accuracy.py)."""
+    r = T.check_accuracy(points=24, seed=7)
+    clean = r["clean"]
+    assert clean.size >= 10
+    assert np.median(clean) <= 0.01
+    assert np.percentile(clean, 95) <= 0.03
+
+
+def test_dimensional_helper_matches_groups():
+    g = blade.dimensionless_groups(0.2, 0.02, 0.0004, 0.93e9, 950.0, 2.0, 0.206, section=1 / 6)
+    a = blade.effective_length_dimensional(0.2, 0.02, 0.0004, 0.93e9, 950.0, 2.0, 0.206,
+                                           section=1 / 6)
+    b = blade.effective_length(g.Ca, g.B, g.L, g.KC)
+    np.testing.assert_allclose(a, b)
