@@ -169,6 +169,8 @@ def _solve_one(p, n, steps, tol, max_seconds):
 
 def _worker(conn, settings):
     sys.path.insert(0, str(ROOT))
+    # compile / load the numba cache before any point is timed
+    _solve_one(dict(Ca=1.0, B=0.1, KC=20.0, L=1.0, S=0.02, rho_ratio=0.9), 16, 16, 1e-2, None)
     while True:
         task = conn.recv()
         if task is None:

@@ -108,6 +108,21 @@ class Forcing:
         u_cos[:, 0] += float(current)
         return replace(self, u_cos=u_cos, description=self.description + f" + current {current:g} U_w")
 
+    def lagged(self, delta):
+        """The same flow delayed by ``delta`` [rad]: ``u(z, t - delta)``, ``w(z, t - delta)``.
+
+        Rotates the Fourier coefficients, ``a_n' = a_n cos(n delta) - b_n sin(n delta)``,
+        ``b_n' = a_n sin(n delta) + b_n cos(n delta)``.
+        """
+        require_finite("delta", delta)
+        n = np.arange(self.harmonics + 1)
+        c, s = np.cos(n * delta), np.sin(n * delta)
+        return replace(self, u_cos=self.u_cos * c - self.u_sin * s,
+                       u_sin=self.u_cos * s + self.u_sin * c,
+                       w_cos=self.w_cos * c - self.w_sin * s,
+                       w_sin=self.w_cos * s + self.w_sin * c,
+                       description=f"{self.description}, lagged {delta:.3g} rad")
+
     def velocity(self, z, t):
         """Evaluate ``(u, w)`` (dimensionless) at heights ``z`` (= z/l) and times ``t`` (= omega t).
 
@@ -269,7 +284,8 @@ def measured_field(path, blade_length, phase_shift=0.0, harmonics=None, velocity
         raise ValueError(f"harmonics = {harmonics!r}: valid range is [1, {nph // 2 - 1}] "
                          f"for {nph} phase samples")
     n = np.arange(hmax + 1)
-    ph = phase - phase_shift
+    # a lag: the series f must satisfy f(phase_j + shift) = u_j, i.e. f(t) = u(t - shift)
+    ph = phase + phase_shift
     c = np.cos(np.outer(ph, n)) * (2.0 / nph)
     s = np.sin(np.outer(ph, n)) * (2.0 / nph)
     c[:, 0] *= 0.5

@@ -48,8 +48,8 @@ class TableSpec:
     KC: list = field(default_factory=lambda: list(np.geomspace(3.0, 1000.0, 9)))
     S: float = 0.03
     rho_ratio: float = 0.9
-    n: int = 32
-    steps_per_period: int = 60
+    n: int = 48                 # with 80 steps: <= 0.5 % discretisation error in l_e
+    steps_per_period: int = 80  # (docs/performance.md)
     tol: float = 1e-4
     max_cycles: int = 150
     CF: float = 0.1

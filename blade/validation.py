@@ -219,41 +219,19 @@ def case_velocity(row, ca_source="derived"):
     raise ValueError(f"ca_source = {ca_source!r}: use 'derived' or 'table1'")
 
 
-def lag_forcing(forcing, delta):
-    """The flow ``u(z, t - delta)``, ``w(z, t - delta)``: ``forcing`` delayed by ``delta`` [rad].
-
-    Rotates the Fourier coefficients, ``a_n' = a_n cos(n delta) - b_n sin(n delta)``,
-    ``b_n' = a_n sin(n delta) + b_n cos(n delta)``. Used instead of ``measured_field``'s own
-    ``phase_shift``, which (solver 1.0) advances the field by ``phase_shift`` although its
-    docstring says it lags it (reported to the lead; ``tests/test_validation.py`` has a strict
-    xfail that flips when it is fixed).
-    """
-    import dataclasses
-
-    n = np.arange(forcing.u_cos.shape[1])
-    c, s = np.cos(n * delta), np.sin(n * delta)
-    rot = dict(u_cos=forcing.u_cos * c - forcing.u_sin * s,
-               u_sin=forcing.u_cos * s + forcing.u_sin * c,
-               w_cos=forcing.w_cos * c - forcing.w_sin * s,
-               w_sin=forcing.w_cos * s + forcing.w_sin * c)
-    desc = forcing.description.replace(", phase shift 0 rad", "")
-    return dataclasses.replace(forcing, **rot, description=f"{desc}, lagged {delta:.3g} rad")
-
-
 @functools.lru_cache(maxsize=32)
 def _piv_forcing(path, length, phase_shift, velocity):
     # the Forcing is immutable; reading the netCDF costs far more than a solve
     from .forcing import measured_field
 
-    f = measured_field(path, length, phase_shift=0.0, velocity_scale=velocity)
-    return lag_forcing(f, phase_shift)
+    return measured_field(path, length, phase_shift=phase_shift, velocity_scale=velocity)
 
 
 def make_forcing(row, forcing="sinusoid", piv_path=None, velocity=None):
     """The :class:`blade.forcing.Forcing` for a case (``None`` means the uniform sinusoid).
 
     For ``"piv"`` the measured field is normalised by ``velocity`` (default the case's U_w) and
-    lagged by :func:`piv_phase_shift` (:func:`lag_forcing`); it is only defined for the ``T2.0-a4`` condition.
+    lagged by :func:`piv_phase_shift` (``measured_field(phase_shift=...)``); it is only defined for the ``T2.0-a4`` condition.
     """
     from .forcing import Forcing
 
@@ -952,7 +930,7 @@ if __name__ == "__main__":
 
 
 __all__ = ["run_luhar2016", "run_detailed", "solve_case", "make_forcing", "case_velocity",
-           "excursion_profile", "passive_fraction", "lag_forcing", "fit_power_law", "fit_table",
+           "excursion_profile", "passive_fraction", "fit_power_law", "fit_table",
            "detailed_comparison", "comparison_markdown", "plot_le_vs_CaL", "plot_detailed_case",
            "plot_excursion_profiles", "write_outputs", "find_piv_file", "piv_phase_shift",
            "register", "main", "DETAILED_CASES", "PIV_CONDITION", "PAPER_FITS",

@@ -10,7 +10,7 @@ scenes never touch it:
   the tests hold them equal.
 * ``blade.coefficients.drag_coefficient_graham(KC)``
 
-Velocity scale (Luhar & Nepf 2016 §2.4: the horizontal orbital velocity amplitude at the blade
+Velocity scale (Luhar & Nepf 2016 recommend the horizontal orbital velocity amplitude at the blade
 base, ``z = base``):
 
 * ``mode = "representative"`` (default): the regular wave of height ``Hrms`` (or ``Hs``) and
@@ -19,6 +19,10 @@ base, ``z = base``):
 * ``mode = "per-frequency"``: ``U = sqrt(2) sigma_u(z_b)`` (the amplitude of a sinusoid with the
   local rms velocity of the whole spectrum) and the period ``T = 1/f`` of each component, so
   ``Ca`` is common to all frequencies while ``KC = U/(f b)`` and ``L = 2 pi f l / U`` vary.
+
+Bulk C_D laws (:mod:`canopy.drag_laws`) are evaluated with the orbital velocity amplitude of the
+representative wave at the *top* of the element (the canopy-top velocity of Mendez & Losada 2004),
+by default at the seaward edge of the patch and held over it (``law_conditions = "patch-edge"``).
 """
 from __future__ import annotations
 

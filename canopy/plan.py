@@ -481,7 +481,7 @@ class Plan:
     theta: float = 0.1
     nz: int = 33
     max_substeps: int = 2000
-    tolerance: float = 1e-7
+    tolerance: float = 1e-5
     max_iterations: int = 60
     meta: dict = field(default_factory=dict)
 
@@ -601,7 +601,7 @@ def make_plan(bathymetry: Bathymetry, waves, vegetation=(), breaking=False, fric
     if vegetation_form not in VEGETATION_FORMS:
         raise ScenarioError("physics.vegetation_form", vegetation_form, "unknown vegetation form",
                             f"use one of {list(VEGETATION_FORMS)}")
-    num = {"theta": 0.1, "nz": 33, "max_substeps": 2000, "tolerance": 1e-7, "max_iterations": 60}
+    num = {"theta": 0.1, "nz": 33, "max_substeps": 2000, "tolerance": 1e-5, "max_iterations": 60}
     for key, val in (numerics or {}).items():
         if key not in num:
             raise ScenarioError(f"numerics.{key}", val, "unknown key", f"valid keys: {sorted(num)}")

@@ -79,8 +79,9 @@ class _State:
         self.coeffs[c] = co
 
 
-def march_plan(plan: Plan, state: _State):
-    """One march over the grid with the coefficients held in ``state``."""
+def march_plan(plan: Plan, state: _State, nz=None):
+    """One march over the grid with the coefficients held in ``state`` (``nz`` overrides the
+    number of heights of the frequency-resolved depth integral)."""
     nx, nf = plan.k.shape
     nc = len(plan.components)
     E0 = (np.array([plan.waves.variance]) if plan.monochromatic else plan.waves.efth)
@@ -94,7 +95,7 @@ def march_plan(plan: Plan, state: _State):
         np.ascontiguousarray(plan.x), np.ascontiguousarray(plan.depth),
         np.ascontiguousarray(plan.k), np.ascontiguousarray(plan.cg),
         np.ascontiguousarray(2 * np.pi * plan.freq), np.ascontiguousarray(plan.weights), F0,
-        form, state.cell_on, state.node_on, state.cdbn, state.zb, state.ztop, int(plan.nz),
+        form, state.cell_on, state.node_on, state.cdbn, state.zb, state.ztop, int(nz or plan.nz),
         0 if brk is None else brk.code, 1.0 if brk is None else float(brk.alpha),
         0.73 if brk is None else float(brk.gamma), 1.0 if brk is None else float(brk.B),
         0 if fr is None else fr.code, 0.038 if fr is None else float(fr.cf),
@@ -156,10 +157,19 @@ def run(plan: Plan):
         _update_dynamic(plan, state, E_shoal, 1.0)
         relax = 1.0
         last = math.inf
+        # the frequency-resolved form is the costly one: take the first iterations with a coarse
+        # depth integral (9 heights, ~1 % error) and switch to plan.nz once the coefficients have
+        # settled to 1e-3; the converged result does not depend on the coarse phase
+        coarse = plan.vegetation_form == "jacobsen" and plan.nz > 9
         for iterations in range(1, plan.max_iterations + 1):
-            out = march_plan(plan, state)
+            out = march_plan(plan, state, nz=9 if coarse else None)
             _check_finite(out)
             residual = _update_dynamic(plan, state, out["E"], relax)
+            if coarse:
+                if residual < 1e-3:
+                    coarse = False
+                    last = math.inf
+                continue
             if residual < plan.tolerance:
                 break
             if residual > 0.9 * last and relax > 0.2:

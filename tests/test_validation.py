@@ -196,21 +196,17 @@ def test_piv_phase_shift_only_moves_time(piv):
     assert lag == pytest.approx(V.piv_phase_shift(), abs=2 * 2 * math.pi / STEPS)
 
 
-def test_lag_forcing_delays_the_flow():
+def test_forcing_lagged_delays_the_flow():
     from blade.forcing import harmonics
 
     f = harmonics([0.1, 0.8, 0.2], [0.0, 0.3, -0.1], w_cos=[0.0, 0.0, 0.05], w_sin=[0.0, 0.4, 0.0])
-    g = V.lag_forcing(f, 0.7)
+    g = f.lagged(0.7)
     t = np.linspace(0.0, 2 * np.pi, 50)
     z = np.zeros_like(t)
     for a, b in zip(g.velocity(z, t), f.velocity(z, t - 0.7)):
         assert np.allclose(a, b, atol=1e-13)
 
 
-@pytest.mark.xfail(strict=True, reason="bug in blade.forcing.measured_field (reported to the "
-                   "lead): phase_shift advances the field, u(z, phase + shift), although the "
-                   "docstring promises u(z, phase - shift); blade.validation lags the field itself "
-                   "with lag_forcing. Remove this xfail when measured_field is fixed.")
 def test_measured_field_phase_shift_lags():
     import xarray as xr
     from blade.forcing import measured_field
