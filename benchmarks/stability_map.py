@@ -13,7 +13,8 @@ Samples
   (Points of the wide sample that fall inside the box are flagged ``in_field`` too.)
 
 Each point is solved at the settings under test (default: the solver defaults n=128,
-steps_per_period=120, tol=1e-4) and again at twice the resolution (n and steps doubled).
+steps_per_period=120, tol=1e-4) and again at twice the resolution (n and steps doubled; or at
+--ref-n/--ref-steps/--ref-tol, e.g. to check cheaper settings against a tight reference).
 Recorded: outcome of each run (converged / cycle_cap / time_limit / diverged = DivergenceError /
 error = any other exception, with its message / nonfinite = a returned result with NaN or inf /
 timeout = the backstop killed the worker), refinements and steps per period actually used,
@@ -106,6 +107,8 @@ def sample(n, seed, box):
     """Latin hypercube over `box` (log-uniform except rho_ratio; B maps its lowest stratum to 0
     in the wide sample)."""
     from scipy.stats import qmc
+    if n <= 0:
+        return []
     u = qmc.LatinHypercube(d=len(PARAMS), seed=seed).random(n)
     pts = []
     for row in u:
@@ -179,7 +182,7 @@ def _worker(conn, settings):
         try:
             a = _solve_one(p, settings["n"], settings["steps"], settings["tol"],
                            settings["max_seconds"])
-            b = _solve_one(p, 2 * settings["n"], 2 * settings["steps"], settings["tol"],
+            b = _solve_one(p, settings["ref_n"], settings["ref_steps"], settings["ref_tol"],
                            4 * settings["max_seconds"])
             conn.send((pid, a, b, ""))
         except BaseException:  # noqa: BLE001
@@ -243,7 +246,8 @@ def sweep(args, csv_path):
     if new_file:
         wr.writeheader()
         fh.flush()
-    settings = dict(n=args.n, steps=args.steps, tol=args.tol, max_seconds=args.max_seconds)
+    settings = dict(n=args.n, steps=args.steps, tol=args.tol, max_seconds=args.max_seconds,
+                    ref_n=args.ref_n, ref_steps=args.ref_steps, ref_tol=args.ref_tol)
     ctx = mp.get_context("spawn")
     nw = max(1, min(args.workers, 2, len(todo)))
 
@@ -320,7 +324,7 @@ def report(csv_path, png_path, settings_label):
     df["in_field"] = df["in_field"].astype(str) == "True"
     names = [c[0] for c in CATEGORIES]
     print(f"\n== Outcome counts ({settings_label}); 'agrees' = le_dissipation and le_rms within "
-          "2 % of the run at n and steps doubled")
+          "2 % of the comparison run (default: n and steps doubled)")
     groups = [("all points", df), ("wide sample", df[df["sample"] == "wide"]),
               ("  inside the field ranges", df[(df["sample"] == "wide") & df.in_field]),
               ("  outside the field ranges", df[(df["sample"] == "wide") & ~df.in_field]),
@@ -447,6 +451,9 @@ def main(argv=None):
     ap.add_argument("--n", type=int, default=128)
     ap.add_argument("--steps", type=int, default=120)
     ap.add_argument("--tol", type=float, default=1e-4)
+    ap.add_argument("--ref-n", type=int, default=None, help="comparison run (default 2 n)")
+    ap.add_argument("--ref-steps", type=int, default=None, help="comparison run (default 2 steps)")
+    ap.add_argument("--ref-tol", type=float, default=None, help="comparison run (default tol)")
     ap.add_argument("--max-seconds", type=float, default=20.0,
                     help="solver wall-time guard of the default run (2x run: 4x this)")
     ap.add_argument("--timeout", type=float, default=300.0, help="backstop per point [s]")
@@ -459,11 +466,17 @@ def main(argv=None):
         args.points = 120 if args.quick else 500
     if args.field_points is None:
         args.field_points = 60 if args.quick else 150
+    args.ref_n = args.ref_n or 2 * args.n
+    args.ref_steps = args.ref_steps or 2 * args.steps
+    args.ref_tol = args.ref_tol or args.tol
     FIG.mkdir(parents=True, exist_ok=True)
     tag = f"_{args.tag}" if args.tag else ""
     csv_path = FIG / f"stability_map{tag}.csv"
     png_path = FIG / f"stability_map{tag}.png"
     label = f"n={args.n}, {args.steps} steps/period, tol={args.tol:g}"
+    if (args.ref_n, args.ref_steps, args.ref_tol) != (2 * args.n, 2 * args.steps, args.tol):
+        label += (f" (compared with n={args.ref_n}, {args.ref_steps} steps/period, "
+                  f"tol={args.ref_tol:g})")
     print(f"Blade solver stability map: {args.points} wide + {args.field_points} field points, "
           f"seed {args.seed}, {label}; machine: {os.cpu_count()} cores, load "
           f"{os.getloadavg()[0]:.2f}")

@@ -23,7 +23,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .errors import MISSING, ScenarioError, warn_input
+from .errors import ScenarioError, warn_input
 from .waves import GRAVITY, Monochromatic, Spectrum, frequency_weights, wavenumber
 
 RHO_SEAWATER = 1025.0

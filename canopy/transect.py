@@ -138,7 +138,24 @@ def _update_dynamic(plan, state, E, relax):
 
 
 def run(plan: Plan):
-    """Integrate the plan; returns the output :class:`xarray.Dataset` (see module docstring)."""
+    """Integrate the wave-energy balance of ``plan`` along the transect.
+
+    Parameters
+    ----------
+    plan : canopy.plan.Plan
+        A validated plan (:func:`canopy.plan.make_plan` or :func:`canopy.scenario.load_scenario`).
+
+    Returns
+    -------
+    xarray.Dataset
+        Dims ``x`` [m] (and ``freq`` [Hz] for spectra); variables and attributes as listed in the
+        module docstring, each with ``units`` and ``long_name``.
+
+    Raises
+    ------
+    RuntimeError
+        If the wave-dependent coefficients do not converge, or a non-finite value appears (a bug).
+    """
     t0 = time.perf_counter()
     state = _State(plan)
     dynamic = [c for c, comp in enumerate(plan.components) if comp.dynamic]

@@ -1,6 +1,5 @@
 """Scenario files: schema validation with messages that name file, key path, value and fix."""
 import textwrap
-import warnings
 from pathlib import Path
 
 import numpy as np
@@ -214,7 +213,6 @@ def test_profile_from_csv(tmp_path):
 
 
 def test_spectrum_file_scenario(tmp_path):
-    import xarray as xr
     from wavespectra.construct.frequency import jonswap
     f = np.geomspace(0.2, 3.0, 40)
     e = jonswap(f, fp=1 / 1.5, hs=0.1).rename("efth")

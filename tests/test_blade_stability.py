@@ -1,0 +1,86 @@
+"""Regression tests from the stability map (benchmarks/stability_map.py, docs/performance.md).
+
+The hardest points of the map that the solver does converge on, run on small grids (n <= 64):
+each must stay finite and converged, and its effective length must stay close to the value the
+map recorded at the default n = 128 (a loose band: these are small grids, the point is that the
+answer does not jump). Points are picked for what they exercise:
+
+- time-step adaptivity (refinements / backward-Euler sub-cycling) inside the field ranges,
+- the most Newton iterations per step (extreme KC, tiny L),
+- strong buoyancy (B ~ 1000),
+- a stiff blade in an added-mass dominated flow (Ca ~ 0.03, KC ~ 0.5),
+- a very flexible blade at the top of the field Ca range.
+
+Plus one point of the regime that still fails (field ranges, small B/Ca, L ~ 1): whatever the
+solver does there it must either converge to finite numbers or raise DivergenceError naming the
+parameters -- never return NaN or hang.
+"""
+from __future__ import annotations
+
+import math
+import time
+import warnings
+
+import pytest
+
+from blade.solver import DivergenceError, solve
+
+# (id in docs/figures/stability_map.csv, groups, n, le_rms at n=128 from the map, band)
+HARD = [
+    ("f0014 field, needs time-step refinement",
+     dict(Ca=271.657, B=6.39102, KC=44.3535, L=0.668339, S=0.00245842, rho_ratio=0.529913),
+     64, 0.1552, 0.03),
+    ("f0066 field, needs time-step refinement",
+     dict(Ca=669.729, B=22.5442, KC=27.672, L=1.42867, S=0.0192966, rho_ratio=0.631004),
+     64, 0.1620, 0.03),
+    ("w0107 KC ~ 1700, L ~ 0.1, ~4 Newton iterations per step",
+     dict(Ca=1184.07, B=0.19034, KC=1735.16, L=0.109171, S=0.392752, rho_ratio=0.828923),
+     32, 0.1205, 0.03),
+    ("w0338 strong buoyancy B ~ 1000",
+     dict(Ca=208.838, B=980.883, KC=6.12262, L=0.184785, S=0.0437881, rho_ratio=1.49257),
+     32, 0.7836, 0.03),
+    ("w0459 stiff blade, KC ~ 0.5",
+     dict(Ca=0.0280995, B=179.469, KC=0.504119, L=23.5569, S=0.307885, rho_ratio=0.725523),
+     32, 1.0276, 0.03),
+    ("f0085 very flexible, Ca ~ 6e4",
+     dict(Ca=63594.0, B=1.36416, KC=15.5347, L=42.2191, S=0.0109625, rho_ratio=1.32597),
+     64, 0.0249, 0.15),  # n = 64 under-resolves the bending layer at this Ca (~8 % low)
+]
+
+SUMMARY_FINITE = ("force_rms", "force_max", "rigid_force_rms", "le_rms", "le_max",
+                  "le_dissipation", "tip_excursion")
+
+
+@pytest.mark.parametrize("name,groups,n,le_ref,band", HARD, ids=[h[0].split()[0] for h in HARD])
+def test_hard_point_converges_finite(name, groups, n, le_ref, band):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)  # a cycle-cap warning fails the test
+        r = solve(**groups, n=n, max_seconds=30)
+    s = r.summary
+    assert s["converged"], f"{name}: not converged after {s['cycles']} cycles"
+    for k in SUMMARY_FINITE:
+        assert math.isfinite(s[k]), f"{name}: summary[{k!r}] = {s[k]}"
+    assert 0.0 < s["le_rms"] < 1.5 and 0.0 < s["le_dissipation"] < 1.5
+    assert abs(s["le_rms"] / le_ref - 1.0) < band, (
+        f"{name}: le_rms {s['le_rms']:.4f} at n={n} vs {le_ref:.4f} at n=128 (band {band:.0%})")
+
+
+def test_failing_regime_is_reported_not_nan():
+    """Field ranges, B/Ca ~ 1e-4, L ~ 1: the blade is laid flat and flipped every half cycle
+    (f0009 in the map). Converge to finite numbers or raise a DivergenceError that names the
+    parameters; within a bounded time."""
+    p = dict(Ca=16273.9, B=1.80931, KC=21.9278, L=1.23155, S=0.190071, rho_ratio=0.229841)
+    t0 = time.perf_counter()
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            r = solve(**p, n=32, max_seconds=10)
+    except DivergenceError as e:
+        msg = str(e)
+        for k, v in p.items():
+            assert f"{k}={v:g}" in msg, f"message does not name {k}: {msg}"
+        assert "steps_per_period" in msg
+    else:
+        for k in SUMMARY_FINITE:
+            assert math.isfinite(r.summary[k]), f"summary[{k!r}] = {r.summary[k]}"
+    assert time.perf_counter() - t0 < 60.0
