@@ -60,6 +60,11 @@ CASES = [  # (label, case_id in scenarios/luhar2016/cases.csv, fallback groups)
     ("very flexible 20 cm foam", "foam-l20-T2.0-a4",
      dict(Ca=1187.886281, B=172.177729, KC=20.6, L=3.050090, S=0.095, rho_ratio=0.67)),
 ]
+#: a field blade as a check of the defaults (not used to choose them): a 50 cm seagrass blade
+#: (b = 5 mm, d = 0.35 mm, E = 0.5 GPa, 900 kg/m3) in T = 4 s waves with U_w = 0.3 m/s, sea water
+FIELD_CASE = ("field check: 50 cm seagrass", "seagrass-l50-T4-U0.3",
+              dict(length=0.5, width=0.005, thickness=0.00035, youngs_modulus=0.5e9,
+                   density=900.0, period=4.0, velocity=0.3))
 QUANTITIES = ("le_dissipation", "le_rms", "tip_excursion")
 TARGETS = {"single solves": 0.005, "table builds": 0.01}
 CURRENT_DEFAULT = (128, 120, 1e-4)
@@ -106,6 +111,36 @@ def load_cases():
     except Exception as e:  # noqa: BLE001 - fall back to the rounded groups above
         print(f"(could not derive the groups from the case table: {e}; using the fallback values)")
         return [(label, cid, fb) for label, cid, fb in CASES]
+
+
+def field_case():
+    from blade.model import RHO_SEAWATER, dimensionless_groups
+    label, cid, dims = FIELD_CASE
+    return label, cid, dimensionless_groups(**dims, rho=RHO_SEAWATER).as_dict()
+
+
+def fit_time_model(df):
+    """Fit seconds ~ a * n * steps_total * (newton + 1) + b * steps_total (robust, soft-L1 on
+    log time): a deterministic run-time proxy that the load on a shared machine does not scatter.
+    The '+1' is the force evaluation at the accepted state and the per-step diagnostics."""
+    import numpy as np
+    from scipy.optimize import least_squares
+    ok = df[(df.failed == "") & (df.seconds > 0)]
+    st = (ok.steps_used * ok.cycles).to_numpy(float)
+    W = ok.n.to_numpy(float) * st * (ok.newton.to_numpy(float) + 1.0)
+    t = ok.seconds.to_numpy(float)
+
+    def res(x):
+        return np.log(np.exp(x[0]) * W + np.exp(x[1]) * st) - np.log(t)
+    fit = least_squares(res, x0=[np.log(1e-7), np.log(1e-6)], loss="soft_l1", f_scale=0.1)
+    a, b = np.exp(fit.x)
+    r = np.exp(res(fit.x))
+    return a, b, float(np.median(r)), float(np.quantile(r, 0.9))
+
+
+def model_seconds(df, a, b):
+    st = df.steps_used * df.cycles
+    return a * df.n * st * (df.newton + 1.0) + b * st
 
 
 def run(groups, n, steps, tol, repeats=1, **kw):
@@ -205,6 +240,8 @@ def main(argv=None):
     ap.add_argument("--repeats", type=int, default=None, help="timed runs per point (default 3)")
     ap.add_argument("--no-figure", action="store_true")
     ap.add_argument("--csv", help="also write every sweep point to this CSV file")
+    ap.add_argument("--no-field-case", action="store_true",
+                    help="skip the field check case (50 cm seagrass, T = 4 s)")
     args = ap.parse_args(argv)
     repeats = args.repeats or (1 if args.quick else 3)
     if args.quick:
@@ -225,12 +262,23 @@ def main(argv=None):
     print(f"machine: {machine()}")
     print(f"code: {code_version()}")
     cases = load_cases()
+    fcase = None if args.no_field_case else field_case()
     from blade.solver import solve
     solve(**cases[0][2], n=32, steps_per_period=30)  # compile / load the numba cache
 
     rows = []
     refs = {}
-    for label, cid, g in cases:
+    plan = [(c, dict(Ns=Ns, Ss=Ss, nf=nf, sf=sf, tol_grid=tol_grid, repeats=repeats))
+            for c in cases]
+    if fcase:
+        # time errors dominate for this blade and need many more steps; space errors are small
+        plan.append((fcase, dict(Ns=[64, 128, 256] + ([] if args.quick else [512]),
+                                 Ss=[60, 120, 240, 480, 960] + ([] if args.quick else [1920]),
+                                 nf=256, sf=1920 if args.quick else 3840,
+                                 tol_grid=[(128, 960), (256, 960)], repeats=1)))
+    for (label, cid, g), pl in plan:
+        Ns, Ss, nf, sf, tol_grid, reps = (pl[k] for k in ("Ns", "Ss", "nf", "sf", "tol_grid",
+                                                          "repeats"))
         t0 = time.perf_counter()
         ref, info, eN, eS = reference(g, nf, sf, Ns, Ss)
         refs[label] = (ref, info, eN, eS)
@@ -245,22 +293,30 @@ def main(argv=None):
         pts = [(n, s, 1e-4) for n in Ns for s in Ss]
         pts += [(n, s, t) for (n, s) in tol_grid for t in tols if t != 1e-4]
         for n, s, tol in pts:
-            d = run(g, n, s, tol, repeats)
+            d = run(g, n, s, tol, reps)
             d.update(errors(d, ref, eN, eS))
             d.update(case=label, case_id=cid)
             rows.append(d)
-        print(f"  sweep: {len(pts)} settings x {repeats} run(s) in "
+        print(f"  sweep: {len(pts)} settings x {reps} run(s) in "
               f"{time.perf_counter() - t0:.0f} s (incl. reference)")
+        pl.update(ref=ref, info=info, eN=eN, eS=eS)
 
     import pandas as pd
     df = pd.DataFrame(rows)
     pd.set_option("display.width", 200)
     labels = [c[0] for c in cases]
+    a, b, r50, r90 = fit_time_model(df[df.case.isin(labels)])
+    df["measured_seconds"] = df["seconds"]
+    df["seconds"] = model_seconds(df, a, b)
+    print(f"\nrun-time model (used for the fronts; the machine is shared, so single timings "
+          f"scatter): t = {a * 1e9:.1f} ns x n x steps x (Newton iterations per step + 1) + "
+          f"{b * 1e9:.0f} ns x steps; measured / model: median {r50:.2f}, 90 % {r90:.2f}")
 
     # ---------------------------------------------------------------- per-case tables
     pct = dict(float_format=lambda x: f"{x:8.3f}")
-    for label in labels:
-        ref, info, eN, eS = refs[label]
+    for (label, _, _), pl in plan:
+        ref, info, eN, eS, Ns, Ss, tol_grid = (pl[k] for k in ("ref", "info", "eN", "eS", "Ns",
+                                                               "Ss", "tol_grid"))
         print(f"\n-- {label}: space error e_N(N) and time error e_S(steps) [%], reference-quality "
               "runs (tol 1e-7, newton_tol 1e-10), relative to the N- and dt-extrapolated limits")
         print("   N      " + "".join(f"{n:>8}" for n in Ns))
@@ -277,7 +333,11 @@ def main(argv=None):
         print((100 * sub.pivot(index="n", columns="steps", values="bound_le")).to_string(**pct))
         print(f"-- {label}: actual tip excursion error [%]")
         print((100 * sub.pivot(index="n", columns="steps", values="err_tip")).to_string(**pct))
-        print(f"-- {label}: wall time [ms] (median of {repeats})")
+        print(f"-- {label}: measured wall time [ms] (median of {pl['repeats']}; "
+              f"load average at the start {os.getloadavg()[0]:.1f})")
+        print((1e3 * sub.pivot(index="n", columns="steps", values="measured_seconds")).to_string(
+            float_format=lambda x: f"{x:8.1f}"))
+        print(f"-- {label}: modelled run time [ms]")
         print((1e3 * sub.pivot(index="n", columns="steps", values="seconds")).to_string(
             float_format=lambda x: f"{x:8.1f}"))
         bad = df[(df.case == label) & ((df.failed != "") | (df.refinements.fillna(0) > 0))]
@@ -294,16 +354,18 @@ def main(argv=None):
         tsub = df[(df.case == label)].set_index(["n", "steps", "tol"])
         print(f"-- {label}: periodic-state tolerance (actual error in le [%] / time [ms] / "
               "cycles)")
-        for n, st in [x for x in diag if x in tol_grid] + [x for x in ((64, 45), (64, 90),
-                                                                        (96, 90)) if x in tol_grid]:
+        for n, st in [x for x in diag + [(64, 45), (64, 90), (96, 90), (128, 60), (128, 960),
+                                         (256, 960)] if x in tol_grid]:
             cells = []
             for t in tols:
+                if (n, st, t) not in tsub.index:
+                    continue
                 r = tsub.loc[(n, st, t)]
                 cells.append(f"{t:g}: {100 * r.err_le:.3f}/{1e3 * r.seconds:.1f}/{r.cycles:.0f}")
             print(f"   N={n:<4} steps={st:<4} " + "  ".join(cells))
 
     # ---------------------------------------------------------------- fronts and defaults
-    ok = df[df.failed == ""]
+    ok = df[(df.failed == "") & df.case.isin(labels)]
     keycols = ["n", "steps", "tol"]
     per_case_front = {}
     for label in labels:
@@ -361,13 +423,42 @@ def main(argv=None):
                   f"{x.newton:.2f} Newton/step; on this case's front: "
                   f"{'yes' if key in per_case_front[lb] else 'no'}")
 
+    if fcase:
+        fl = fcase[0]
+        fd = df[(df.case == fl) & (df.failed == "")]
+        print(f"\n== {fl} ({fcase[1]}; not used to choose the defaults): "
+              + ", ".join(f"{k}={v:.4g}" for k, v in fcase[2].items()))
+        for what, key in list(chosen.items()) + list(fixed.items()):
+            r = fd[(fd.n == key[0]) & (fd.steps == key[1]) & (fd.tol == key[2])]
+            if len(r):
+                x = r.iloc[0]
+                print(f"   {what:<34} N={key[0]:<4} steps={key[1]:<4} tol={key[2]:<7g} le error "
+                      f"{100 * x.err_le:6.2f} %, tip {100 * x.err_tip:5.2f} %, "
+                      f"{1e3 * x.seconds:7.1f} ms")
+            else:
+                n_, st_ = key[0], key[1]
+                e = max(abs(plan[-1][1]["eS"][q].get(st_, float("nan")))
+                        for q in ("le_dissipation", "le_rms"))
+                print(f"   {what:<34} N={n_:<4} steps={st_:<4} tol={key[2]:<7g} (not in this "
+                      f"case's grid; time error alone at {st_} steps: "
+                      f"{100 * e:.2f} %)" if st_ in plan[-1][1]["eS"]["le_rms"] else
+                      f"   {what}: not in this case's grid")
+        for target in (0.005, 0.01):
+            c = fd[fd.err_le <= target].sort_values("seconds")
+            if len(c):
+                x = c.iloc[0]
+                print(f"   cheapest setting of this grid with error <= {100 * target:g} %: "
+                      f"N={int(x.n)}, steps={int(x.steps)}, tol={x.tol:g}: error "
+                      f"{100 * x.err_le:.3f} %, {1e3 * x.seconds:.0f} ms (modelled)")
+
     FIG.mkdir(parents=True, exist_ok=True)
     if args.csv:
         df.to_csv(args.csv, index=False)
         print(f"\nwrote {args.csv}")
     if not args.no_figure:
         png = FIG / ("error_vs_runtime_quick.png" if args.quick else "error_vs_runtime.png")
-        figure(df, labels, per_case_front, comb, chosen, png, nf, sf)
+        figure(df, list(dict.fromkeys(df.case)), per_case_front, comb, chosen, png,
+               plan[0][1]["nf"], plan[0][1]["sf"])
         print(f"wrote {png.relative_to(ROOT)}")
     print(f"total {time.perf_counter() - t_all:.0f} s")
 
@@ -377,7 +468,7 @@ def figure(df, labels, per_case_front, comb, chosen, path, nf, sf):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    colors = ["tab:blue", "tab:orange", "tab:green"]
+    colors = ["tab:blue", "tab:orange", "tab:green", "tab:red"]
     marks = {"single solves": ("*", 280), "table builds": ("D", 80), "current default": ("s", 80)}
     floor = 1e-6
     fig, axes = plt.subplots(1, 3, figsize=(18, 5.8))
@@ -404,7 +495,8 @@ def figure(df, labels, per_case_front, comb, chosen, path, nf, sf):
             ax.scatter(sub.seconds, sub[col].clip(lower=floor), s=10, color=c, alpha=0.3, lw=0)
             fr = sub.loc[pareto(list(zip(sub.seconds, sub[col])))].sort_values("seconds")
             ax.plot(fr.seconds, fr[col].clip(lower=floor), "-o", color=c, ms=3.5, lw=1.4,
-                    label=f"{lb}: Pareto front")
+                    label=f"{lb}: Pareto front" + (" (not used for the defaults)"
+                                                   if lb.startswith("field") else ""))
             for what, key in chosen.items():
                 r = sub[(sub.n == key[0]) & (sub.steps == key[1]) & (sub.tol == key[2])]
                 m, sz = marks[what]
@@ -433,8 +525,8 @@ def figure(df, labels, per_case_front, comb, chosen, path, nf, sf):
         ax.set_xscale("log")
         ax.set_yscale("log")
         hlines(ax, ax.get_xlim()[0] * 1.1 if ax.get_xlim()[0] > 0 else 1e-3)
-        ax.set_xlabel("wall time per solve [s] (one core, compile excluded)" if ax is not axes[1]
-                      else "total wall time of the 3 solves [s]")
+        ax.set_xlabel("run time per solve [s] (modelled from the measured times; one core)"
+                      if ax is not axes[1] else "total run time of the 3 lab blades [s]")
         ax.grid(True, which="both", alpha=0.25)
         ax.legend(fontsize=7, loc="lower left")
     axes[0].set_title("(a) error vs time per blade", fontsize=10)

@@ -389,7 +389,8 @@ def figure(df, path, settings_label):
     import matplotlib.pyplot as plt
     from matplotlib.patches import Rectangle
 
-    fig, axes = plt.subplots(1, 3, figsize=(19, 6.2))
+    fig, axs = plt.subplots(2, 2, figsize=(15, 12))
+    axes = [axs[0, 0], axs[0, 1], axs[1, 1], axs[1, 0]]
     for ax, (title, sub) in zip(axes[:2], (("wide Latin hypercube", df[df["sample"] == "wide"]),
                                            ("field-range Latin hypercube",
                                             df[df["sample"] == "field"]))):
@@ -434,6 +435,22 @@ def figure(df, path, settings_label):
     ax.set_title("run time (colour) and time-step refinements (size), both samples",
                  fontsize=10)
     ax.grid(True, which="major", alpha=0.25)
+    # fourth panel: the plane that separates the failures, buoyancy over drag vs L
+    ax = axes[3]
+    bca = (df.B.clip(lower=1e-7) / df.Ca)
+    for name, col, mk in CATEGORIES:
+        m = df.category == name
+        if m.any():
+            ax.scatter(bca[m], df.L[m], c=col, marker=mk, s=18 if mk != "*" else 50,
+                       edgecolor="k" if not name.startswith("converged, agrees") else "none",
+                       linewidth=0.3, label=f"{name} ({int(m.sum())})", zorder=3)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("B / Ca (buoyancy over drag; B = 0 plotted at 1e-7 / Ca)")
+    ax.set_ylabel("L")
+    ax.set_title("both samples: outcome over B/Ca x L", fontsize=10)
+    ax.grid(True, which="major", alpha=0.25)
+    ax.legend(fontsize=7, loc="lower right", framealpha=0.85)
     fig.suptitle(f"Blade solver stability map at {settings_label}; the dashed box is the field "
                  "Ca x L range (the field box also needs B 1-170, KC 6-1000)", fontsize=10)
     fig.tight_layout()

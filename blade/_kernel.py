@@ -368,7 +368,9 @@ def _newton(N, h, ths, a, hvr, hvi, har, hai, t, tc, ts, nh, z0, dz, nz, ucos, u
             lam = NEWTON_MAX_STEP / ymax
         for k in range(N):
             ths[k] += lam * y[k]
-        if ymax < newton_tol and lam == 1.0:
+        # newton_tol bounds the estimated remaining error: ymax^2 after the first correction
+        # (quadratic convergence from the O(dt^3) predictor), ymax after later ones
+        if lam == 1.0 and (ymax < newton_tol or (it == 0 and ymax * ymax < newton_tol)):
             return 0, it + 1, Fx, Fz
     return 1, max_newton, Fx, Fz
 

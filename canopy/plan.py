@@ -550,6 +550,60 @@ def _breaking_loss_bound(brk: BreakingModel, x, depth, E, wf, freq, cg, g):
     return loss, float(np.max(hrms / (brk.gamma * depth)))
 
 
+
+def _vegetation_term(comps, mono, vegetation_form):
+    """The vegetation form for validated components ``comps`` and the ``terms["vegetation"]``
+    entry; checks the form against the wave type and the components (used by :func:`make_plan`
+    and :func:`with_vegetation`)."""
+    if not comps:
+        return None, (False, "no [[vegetation]] entries")
+    per_freq = [c.name for c in comps if c.drag == "effective-length" and c.mode == "per-frequency"]
+    if mono:
+        if vegetation_form not in ("auto", "dalrymple"):
+            raise ScenarioError("physics.vegetation_form", vegetation_form,
+                                "regular waves use the Dalrymple et al. (1984) form",
+                                "remove vegetation_form or set it to \"dalrymple\"")
+        form = "dalrymple"
+    else:
+        if vegetation_form == "dalrymple":
+            raise ScenarioError("physics.vegetation_form", vegetation_form,
+                                "the Dalrymple form is for regular waves",
+                                "use \"mendez-losada\" or \"jacobsen\" for spectra")
+        if vegetation_form == "mendez-losada" and per_freq:
+            raise ScenarioError("physics.vegetation_form", vegetation_form,
+                                f"components {per_freq} use a per-frequency effective length, "
+                                "which only the frequency-resolved form can apply",
+                                "set vegetation_form = \"jacobsen\" or drag.mode = \"representative\"")
+        form = vegetation_form if vegetation_form != "auto" else (
+            "jacobsen" if per_freq else "mendez-losada")
+    uses_blade = any(c.drag == "effective-length" for c in comps)
+    note = {"dalrymple": "Dalrymple et al. (1984), regular waves",
+            "mendez-losada": "Mendez & Losada (2004) as SWAN's source term (Suzuki et al. 2012)",
+            "jacobsen": "Jacobsen et al. (2019), frequency-resolved"}[form]
+    note += f"; {len(comps)} component(s): " + ", ".join(
+        f"{c.name} ({'effective length' if c.drag == 'effective-length' else 'bulk'})"
+        for c in comps)
+    if uses_blade:
+        _check_blade_tables(comps)
+    return form, (True, note)
+
+
+
+def _validate_components(vegetation, bathymetry):
+    comps = [validate_component(c, i, bathymetry) for i, c in enumerate(vegetation)]
+    names = [c.name for c in comps]
+    for i, n in enumerate(names):
+        if names.index(n) != i:
+            raise ScenarioError(f"vegetation[{i}].name", n,
+                                f"duplicates vegetation[{names.index(n)}].name",
+                                "give every component its own name")
+
+    for i, c in enumerate(comps):
+        if c.law is not None:
+            _check_law(i, c.law)
+    return comps
+
+
 def make_plan(bathymetry: Bathymetry, waves, vegetation=(), breaking=False, friction=False,
               dx=None, vegetation_form="auto", rho=RHO_SEAWATER, nu=NU_WATER, g=GRAVITY,
               numerics=None, meta=None):
@@ -614,17 +668,7 @@ def make_plan(bathymetry: Bathymetry, waves, vegetation=(), breaking=False, fric
             raise ScenarioError(f"numerics.{key}", v, f"must be an integer >= {lo}", "")
         num[key] = int(v)
 
-    comps = [validate_component(c, i, bathymetry) for i, c in enumerate(vegetation)]
-    names = [c.name for c in comps]
-    for i, n in enumerate(names):
-        if names.index(n) != i:
-            raise ScenarioError(f"vegetation[{i}].name", n,
-                                f"duplicates vegetation[{names.index(n)}].name",
-                                "give every component its own name")
-
-    for i, c in enumerate(comps):
-        if c.law is not None:
-            _check_law(i, c.law)
+    comps = _validate_components(vegetation, bathymetry)
 
     if isinstance(breaking, bool) or breaking is None:
         breaking = BreakingModel() if breaking else None
@@ -666,39 +710,7 @@ def make_plan(bathymetry: Bathymetry, waves, vegetation=(), breaking=False, fric
 
     terms = {}
     # vegetation
-    form = None
-    if comps:
-        per_freq = [c.name for c in comps if c.drag == "effective-length" and c.mode == "per-frequency"]
-        if mono:
-            if vegetation_form not in ("auto", "dalrymple"):
-                raise ScenarioError("physics.vegetation_form", vegetation_form,
-                                    "regular waves use the Dalrymple et al. (1984) form",
-                                    "remove vegetation_form or set it to \"dalrymple\"")
-            form = "dalrymple"
-        else:
-            if vegetation_form == "dalrymple":
-                raise ScenarioError("physics.vegetation_form", vegetation_form,
-                                    "the Dalrymple form is for regular waves",
-                                    "use \"mendez-losada\" or \"jacobsen\" for spectra")
-            if vegetation_form == "mendez-losada" and per_freq:
-                raise ScenarioError("physics.vegetation_form", vegetation_form,
-                                    f"components {per_freq} use a per-frequency effective length, "
-                                    "which only the frequency-resolved form can apply",
-                                    "set vegetation_form = \"jacobsen\" or drag.mode = \"representative\"")
-            form = vegetation_form if vegetation_form != "auto" else (
-                "jacobsen" if per_freq else "mendez-losada")
-        uses_blade = any(c.drag == "effective-length" for c in comps)
-        note = {"dalrymple": "Dalrymple et al. (1984), regular waves",
-                "mendez-losada": "Mendez & Losada (2004) as SWAN's source term (Suzuki et al. 2012)",
-                "jacobsen": "Jacobsen et al. (2019), frequency-resolved"}[form]
-        note += f"; {len(comps)} component(s): " + ", ".join(
-            f"{c.name} ({'effective length' if c.drag == 'effective-length' else 'bulk'})"
-            for c in comps)
-        if uses_blade:
-            _check_blade_tables(comps)
-        terms["vegetation"] = (True, note)
-    else:
-        terms["vegetation"] = (False, "no [[vegetation]] entries")
+    form, terms["vegetation"] = _vegetation_term(comps, mono, vegetation_form)
 
     # breaking
     if breaking is None:
@@ -725,6 +737,47 @@ def make_plan(bathymetry: Bathymetry, waves, vegetation=(), breaking=False, fric
                 theta=num["theta"], nz=num["nz"], max_substeps=num["max_substeps"],
                 tolerance=num["tolerance"], max_iterations=num["max_iterations"],
                 meta=dict(meta or {}))
+
+
+
+def with_vegetation(plan: Plan, vegetation, vegetation_form=None):
+    """A copy of ``plan`` with other vegetation components, sharing all the wave physics.
+
+    The grid, depth, dispersion (``k``, ``c_g``), incident waves, the breaking decision and the
+    friction model of ``plan`` are reused as they are; only the vegetation components (validated
+    exactly as :func:`make_plan` validates them) and the vegetation term change. This is how one
+    scene is run with several drag methods (:mod:`canopy.compare`).
+
+    Parameters
+    ----------
+    plan : Plan
+        The plan whose wave physics is reused.
+    vegetation : sequence of VegetationComponent
+        The new components. Every patch edge must already be a node of ``plan.x`` (true when the
+        patches are those ``plan`` was built with).
+    vegetation_form : str, optional
+        Default: the form ``plan`` resolved (so every variant uses the same spectral form);
+        ``"auto"`` resolves it again from the new components.
+
+    Raises
+    ------
+    ScenarioError
+        As :func:`make_plan` for bad components, and for a patch edge that is not a grid node.
+    """
+    comps = _validate_components(vegetation, plan.bathymetry)
+    tol = 1e-9 * max(float(plan.x[-1] - plan.x[0]), 1.0)
+    for i, c in enumerate(comps):
+        for edge in c.x:
+            if np.min(np.abs(plan.x - edge)) > tol:
+                raise ScenarioError(f"vegetation[{i}].x", list(c.x),
+                                    f"patch edge {edge:g} m is not a node of the plan's grid",
+                                    "build a new plan with make_plan for new patches")
+    form = vegetation_form or plan.vegetation_form or "auto"
+    form, term = _vegetation_term(comps, plan.monochromatic, form)
+    terms = dict(plan.terms)
+    terms["vegetation"] = term
+    return replace(plan, components=comps, vegetation_form=form, terms=terms,
+                   meta=dict(plan.meta))
 
 
 def blade_tables_available():
