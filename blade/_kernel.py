@@ -317,6 +317,17 @@ def _rigid_reference(N, h, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin, ramp,
 
 
 @njit(cache=True)
+def _below_bed(theta, N, h, xr, xi, cth, sth, zbed):
+    """Whether any midpoint of the blade with angles theta lies deeper than BED_TOLERANCE below
+    the bed (uses xr, xi, cth, sth as scratch)."""
+    _positions(theta, N, h, xr, xi, cth, sth)
+    for k in range(N):
+        if xi[k] < zbed - BED_TOLERANCE:
+            return True
+    return False
+
+
+@njit(cache=True)
 def _newton(N, h, ths, a, hvr, hvi, har, hai, t, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin,
             ramp, dramp, cD, cF, cAM, cFK, mI, B, L, zbed, kbed, newton_tol, max_newton,
             xr, xi, cth, sth, vr, vi, accr, acci, fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di,
@@ -512,6 +523,8 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
             total_newton += its
             if its > max_used:
                 max_used = its
+            if code == 0 and _below_bed(ths, N, h, xsr, xsi, cth, sth, zbed):
+                code = 3  # converged, but the blade went through the bed: the step is too long
             if code != 0:
                 # sub-cycling: redo the step as m backward-Euler sub-steps from the last accepted
                 # state (fast transients such as a whipping tip); BDF2 resumes afterwards, since
@@ -550,6 +563,14 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                             good = False
                             break
                         _positions(ths, N, h, xsr, xsi, cth, sth)
+                        deep = False
+                        for k in range(N):
+                            if xsi[k] < zbed - BED_TOLERANCE:
+                                deep = True
+                        if deep:
+                            code = 3
+                            good = False
+                            break
                         for k in range(N):
                             thsub[k] = ths[k]
                             vsr[k] = a * xsr[k] + hvr[k]
@@ -561,6 +582,8 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                 if not done:
                     if code == 2:
                         return DIVERGED, cycle, step, total_newton, max_used, substeps
+                    if code == 3:
+                        return THROUGH_BED, cycle, step, total_newton, max_used, substeps
                     return NEWTON_FAILED, cycle, step, total_newton, max_used, substeps
             a2 = a * a
             # accept the step: positions, velocities, accelerations and forces are recomputed at
