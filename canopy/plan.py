@@ -588,7 +588,6 @@ def _vegetation_term(comps, mono, vegetation_form):
     return form, (True, note)
 
 
-
 def _validate_components(vegetation, bathymetry):
     comps = [validate_component(c, i, bathymetry) for i, c in enumerate(vegetation)]
     names = [c.name for c in comps]
