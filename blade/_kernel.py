@@ -316,16 +316,6 @@ def _rigid_reference(N, h, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin, ramp,
     return F, P
 
 
-@njit(cache=True)
-def _below_bed(theta, N, h, xr, xi, cth, sth, zbed):
-    """Whether any midpoint of the blade with angles theta lies deeper than BED_TOLERANCE below
-    the bed (uses xr, xi, cth, sth as scratch)."""
-    _positions(theta, N, h, xr, xi, cth, sth)
-    for k in range(N):
-        if xi[k] < zbed - BED_TOLERANCE:
-            return True
-    return False
-
 
 @njit(cache=True)
 def _newton(N, h, ths, a, hvr, hvi, har, hai, t, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin,
@@ -523,8 +513,12 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
             total_newton += its
             if its > max_used:
                 max_used = its
-            if code == 0 and _below_bed(ths, N, h, xsr, xsi, cth, sth, zbed):
-                code = 3  # converged, but the blade went through the bed: the step is too long
+            if code == 0:
+                # final positions of the converged angles (kept for the acceptance below)
+                tipr, tipi = _positions(ths, N, h, xr, xi, cth, sth)
+                for k in range(N):
+                    if xi[k] < zbed - BED_TOLERANCE:
+                        code = 3  # converged, but through the bed: the step is too long
             if code != 0:
                 # sub-cycling: redo the step as m backward-Euler sub-steps from the last accepted
                 # state (fast transients such as a whipping tip); BDF2 resumes afterwards, since
@@ -585,6 +579,7 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                     if code == 3:
                         return THROUGH_BED, cycle, step, total_newton, max_used, substeps
                     return NEWTON_FAILED, cycle, step, total_newton, max_used, substeps
+                tipr, tipi = _positions(ths, N, h, xr, xi, cth, sth)
             a2 = a * a
             # accept the step: positions, velocities, accelerations and forces are recomputed at
             # the accepted angles. (The last iterate is not good enough for the diagnostics: the
@@ -594,10 +589,6 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                 th_old2[k] = th_old[k]
                 th_old[k] = theta[k]
                 theta[k] = ths[k]
-            tipr, tipi = _positions(theta, N, h, xr, xi, cth, sth)
-            for k in range(N):
-                if xi[k] < zbed - BED_TOLERANCE:
-                    return THROUGH_BED, cycle, step, total_newton, max_used, substeps
             for k in range(N):
                 vr[k] = a * xr[k] + hvr[k]
                 vi[k] = a * xi[k] + hvi[k]
