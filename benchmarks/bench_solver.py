@@ -37,7 +37,11 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+#: where `blade` is imported from: the working tree, or a frozen copy (BLADE_CODE_DIR=/path,
+#: a directory holding blade/ and optionally a COMMIT file) so that every script of a run
+#: measures the same code while the working tree changes
+CODE = Path(os.environ.get("BLADE_CODE_DIR", ROOT)).resolve()
+sys.path.insert(0, str(CODE))
 
 CASE = dict(Ca=36.0, B=0.15, KC=20.6, L=3.03, S=0.02, rho_ratio=0.95)
 TARGET_MS = 30.0
@@ -60,7 +64,11 @@ def machine():
 def code_version():
     h = hashlib.sha256()
     for name in ("_kernel.py", "solver.py"):
-        h.update((ROOT / "blade" / name).read_bytes())
+        h.update((CODE / "blade" / name).read_bytes())
+    if CODE != ROOT:
+        c = CODE / "COMMIT"
+        tag = c.read_text().strip() if c.is_file() else "?"
+        return f"frozen copy {CODE} of {tag}, blade/_kernel.py+solver.py sha256 {h.hexdigest()[:12]}"
     try:  # read-only git queries
         commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT,
                                 capture_output=True, text=True, timeout=10).stdout.strip()
@@ -91,11 +99,12 @@ print(json.dumps(dict(import_s=t1 - t0, first_s=t3 - t2, later_s=later[1])))
 
 def compile_time(n, cold):
     env = dict(os.environ)
-    env["PYTHONPATH"] = str(ROOT) + os.pathsep + env.get("PYTHONPATH", "")
+    env["PYTHONPATH"] = str(CODE) + os.pathsep + env.get("PYTHONPATH", "")
     with tempfile.TemporaryDirectory(prefix="numba_cold_") as tmp:
         if cold:
             env["NUMBA_CACHE_DIR"] = tmp
         out = subprocess.run([sys.executable, "-c", _CHILD, json.dumps(CASE), str(n)], env=env,
+                             cwd=str(CODE),
                              capture_output=True, text=True, timeout=600)
     if out.returncode != 0:
         raise RuntimeError(out.stderr[-2000:])

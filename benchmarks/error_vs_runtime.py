@@ -49,7 +49,11 @@ import warnings
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+#: where `blade` is imported from: the working tree, or a frozen copy (BLADE_CODE_DIR=/path,
+#: a directory holding blade/ and optionally a COMMIT file) so that every script of a run
+#: measures the same code while the working tree changes
+CODE = Path(os.environ.get("BLADE_CODE_DIR", ROOT)).resolve()
+sys.path.insert(0, str(CODE))
 FIG = ROOT / "docs" / "figures"
 
 CASES = [  # (label, case_id in scenarios/luhar2016/cases.csv, fallback groups)
@@ -86,7 +90,11 @@ def machine():
 def code_version():
     h = hashlib.sha256()
     for name in ("_kernel.py", "solver.py"):
-        h.update((ROOT / "blade" / name).read_bytes())
+        h.update((CODE / "blade" / name).read_bytes())
+    if CODE != ROOT:
+        c = CODE / "COMMIT"
+        tag = c.read_text().strip() if c.is_file() else "?"
+        return f"frozen copy {CODE} of {tag}, blade/_kernel.py+solver.py sha256 {h.hexdigest()[:12]}"
     try:
         commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT,
                                 capture_output=True, text=True, timeout=10).stdout.strip()

@@ -52,6 +52,10 @@ import traceback
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+#: where `blade` is imported from: the working tree, or a frozen copy (BLADE_CODE_DIR=/path,
+#: a directory holding blade/ and optionally a COMMIT file) so that every script of a run
+#: measures the same code while the working tree changes
+CODE = Path(os.environ.get("BLADE_CODE_DIR", ROOT)).resolve()
 FIG = ROOT / "docs" / "figures"
 
 WIDE = dict(Ca=(1e-3, 1e6), L=(0.05, 200.0), KC=(0.5, 2000.0), B=(1e-3, 1e3), S=(0.002, 0.5),
@@ -85,7 +89,11 @@ CATEGORIES = [  # (name, colour, marker) in legend order
 def code_version():
     h = hashlib.sha256()
     for name in ("_kernel.py", "solver.py"):
-        h.update((ROOT / "blade" / name).read_bytes())
+        h.update((CODE / "blade" / name).read_bytes())
+    if CODE != ROOT:
+        c = CODE / "COMMIT"
+        tag = c.read_text().strip() if c.is_file() else "?"
+        return f"frozen copy {CODE} of {tag}, blade/_kernel.py+solver.py sha256 {h.hexdigest()[:12]}"
     try:
         import subprocess
         commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT,
@@ -171,7 +179,7 @@ def _solve_one(p, n, steps, tol, max_seconds):
 
 
 def _worker(conn, settings):
-    sys.path.insert(0, str(ROOT))
+    sys.path.insert(0, str(CODE))
     # compile / load the numba cache before any point is timed
     _solve_one(dict(Ca=1.0, B=0.1, KC=20.0, L=1.0, S=0.02, rho_ratio=0.9), 16, 16, 1e-2, None)
     while True:

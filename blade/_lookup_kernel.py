@@ -12,6 +12,7 @@ FLAG_CA = 1
 FLAG_B = 2
 FLAG_L = 4
 FLAG_KC = 8
+FLAG_FILLED = 16  # a corner of the interpolation cell is a solver failure filled by scaling
 
 
 @njit(cache=True)
@@ -34,7 +35,7 @@ def _locate(axis, v):
 
 
 @njit(cache=True)
-def interpolate(lca, lb, ll, lkc, ax_ca, ax_b, ax_l, ax_kc, logv, out, flags):
+def interpolate(lca, lb, ll, lkc, ax_ca, ax_b, ax_l, ax_kc, logv, filled, out, flags):
     """log(le) at log inputs; beyond Ca_max or L_max continue with the paper's power laws.
 
     Beyond Ca_max: le ~ Ca^p with p = -1/3 for L <= 0.1 (large excursion, quasi-steady), -1/4 for
@@ -48,6 +49,7 @@ def interpolate(lca, lb, ll, lkc, ax_ca, ax_b, ax_l, ax_kc, logv, out, flags):
         k, wk, ok = _locate(ax_l, ll[p])
         m, wm, om = _locate(ax_kc, lkc[p])
         acc = 0.0
+        anyfilled = False
         for di in range(2):
             fi = wi if di else 1.0 - wi
             if fi == 0.0:
@@ -65,6 +67,8 @@ def interpolate(lca, lb, ll, lkc, ax_ca, ax_b, ax_l, ax_kc, logv, out, flags):
                         if fm == 0.0:
                             continue
                         acc += fi * fj * fk * fm * logv[i + di, j + dj, k + dk, m + dm]
+                        if filled[i + di, j + dj, k + dk, m + dm]:
+                            anyfilled = True
         f = 0
         if oi:
             f |= FLAG_CA
@@ -81,5 +85,7 @@ def interpolate(lca, lb, ll, lkc, ax_ca, ax_b, ax_l, ax_kc, logv, out, flags):
             f |= FLAG_B
         if om:
             f |= FLAG_KC
+        if anyfilled:
+            f |= FLAG_FILLED
         out[p] = acc
         flags[p] = f

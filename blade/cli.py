@@ -168,8 +168,9 @@ def _cmd_lookup(a):
     if a.json:
         print(json.dumps(out))
     else:
-        print(f"l_e/l ({a.kind}) = {float(v):.5g}" + ("  [outside the table: scaling-law "
-                                                      "extrapolation]" if ext else ""))
+        print(f"l_e/l ({a.kind}) = {float(v):.5g}" + ("  [not pure interpolation: outside the "
+                                                      "table or next to a solver failure; "
+                                                      "scaling-law estimate]" if ext else ""))
     return 0
 
 

@@ -403,6 +403,11 @@ class _Prepared:
             raise ValueError(f"table variable {var} has {bad} non-positive or NaN entries; "
                              "rebuild the table (failed points cannot be interpolated)")
         self.logv = np.ascontiguousarray(np.log(v))
+        if "filled" in ds:
+            self.filled = np.ascontiguousarray(
+                ds["filled"].transpose("Ca", "B", "L", "KC").values.astype(np.bool_))
+        else:
+            self.filled = np.zeros(v.shape, dtype=np.bool_)
 
 
 _PREPARED = {}
@@ -435,7 +440,8 @@ def effective_length(Ca, B, L, KC, kind="dissipation", table=None, method="table
         ``"direct"`` solves each point with the blade solver (results cached on disk by their
         inputs), for scenes that need only a handful.
     return_extrapolated : bool
-        Also return a boolean array marking points outside the table.
+        Also return a boolean array marking points that are not pure interpolation of solved
+        table entries: outside the table, or in a cell with a solver failure (``filled``).
     warn : bool
         Warn (:class:`ExtrapolationWarning`) when any point is outside the table.
 
@@ -476,13 +482,17 @@ def effective_length(Ca, B, L, KC, kind="dissipation", table=None, method="table
         logb = np.log(np.maximum(b, 1e-300))
         out = np.empty(ca.size)
         fl = np.empty(ca.size, dtype=np.int64)
-        LK.interpolate(np.log(ca), logb, np.log(l_), np.log(kc), *prep.axes, prep.logv, out, fl)
+        LK.interpolate(np.log(ca), logb, np.log(l_), np.log(kc), *prep.axes, prep.logv,
+                       prep.filled, out, fl)
         np.exp(out, out=out)
         flags = fl != 0
         if warn and flags.any():
-            warnings.warn(f"{int(flags.sum())} of {flags.size} effective-length lookups lie "
-                          "outside the table; the paper's scaling laws were continued from its "
-                          "edge (see the extrapolation mask)", ExtrapolationWarning, stacklevel=2)
+            outside = int(np.count_nonzero(fl & ~LK.FLAG_FILLED))
+            filled = int(np.count_nonzero(fl & LK.FLAG_FILLED))
+            warnings.warn(f"of {flags.size} effective-length lookups, {outside} lie outside the "
+                          f"table and {filled} in cells where the solver failed; both use the "
+                          "paper's scaling laws continued from solved points (see the mask)",
+                          ExtrapolationWarning, stacklevel=2)
     else:
         raise ValueError(f"method = {method!r}: choose 'table' or 'direct'")
     out = out.reshape(shape)
