@@ -293,6 +293,8 @@ def main(argv=None):
         res["compile"] = {}
         for cold, label in ((True, "cleared (empty NUMBA_CACHE_DIR)"),
                             (False, "warm (on-disk cache)")):
+            if not cold:
+                compile_time(512, False)  # make sure the on-disk cache exists for this code
             d = compile_time(512, cold)
             res["compile"]["cold" if cold else "warm"] = d
             print(f"{label:<34}{d['import_s']:>11.2f}{d['first_s']:>16.2f}{d['later_s']:>16.3f}"

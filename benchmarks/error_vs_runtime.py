@@ -202,8 +202,15 @@ def reference(groups, nf, sf, Ns, Ss):
                        p_N=order(f[(nf // 2, sf)][q] - f[(nf // 4, sf)][q], dN),
                        p_S=order(f[(nf, sf // 2)][q] - f[(nf, sf // 4)][q], dS))
         limN, limS = a + dN / 3, a + dS / 3
-        eN[q] = {n: f[(n, sf)][q] / limN - 1.0 for n in Ns}
-        eS[q] = {st: f[(nf, st)][q] / limS - 1.0 for st in Ss}
+        # a run that found no periodic state (400 cycles at tol 1e-7) has no error to speak of
+        eN[q] = {n: (f[(n, sf)][q] / limN - 1.0 if f[(n, sf)]["converged"] else float("nan"))
+                 for n in Ns}
+        eS[q] = {st: (f[(nf, st)][q] / limS - 1.0 if f[(nf, st)]["converged"] else float("nan"))
+                 for st in Ss}
+    bad = sorted(k for k, d in f.items() if not d["converged"])
+    if (nf, sf) in bad or (nf // 2, sf) in bad or (nf, sf // 2) in bad:
+        raise RuntimeError(f"reference runs without a periodic state: {bad}")
+    info["not_periodic"] = bad
     info["seconds"] = time.perf_counter() - t0
     return ref, info, eN, eS
 
@@ -293,6 +300,10 @@ def main(argv=None):
         print(f"\n== {label} ({cid}): " + ", ".join(f"{k}={v:.6g}" for k, v in g.items()))
         print(f"reference (Richardson from N={nf}, {sf} steps/period, tol=1e-7, "
               f"newton_tol=1e-10; {info['seconds']:.1f} s):")
+        if info["not_periodic"]:
+            print("  reference-quality runs that found no periodic state in 400 cycles (left out "
+                  "of the space/time error tables): " + ", ".join(
+                      f"N={n} steps={st}" for n, st in info["not_periodic"]))
         for q in QUANTITIES:
             i = info[q]
             print(f"  {q:<15} ref {ref[q]:.7f}  finest {i['finest']:.7f}  corrections "

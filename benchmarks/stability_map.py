@@ -33,7 +33,8 @@ Outputs: docs/figures/stability_map.csv, docs/figures/stability_map.png and a su
 
 Run:  python benchmarks/stability_map.py                     (500 + 150 points)
       python benchmarks/stability_map.py --quick             (120 + 60 points)
-      python benchmarks/stability_map.py --resume            (continue an interrupted sweep)
+      python benchmarks/stability_map.py --resume            (continue an interrupted sweep; same
+                                                        sample arguments as the first run)
       python benchmarks/stability_map.py --n 64 --steps 60 --tol 1e-3 --tag table
                                     (check other settings; writes stability_map_table.*)
       python benchmarks/stability_map.py --summary-only      (re-draw figure and counts from CSV)
@@ -182,6 +183,7 @@ def _worker(conn, settings):
     sys.path.insert(0, str(CODE))
     # compile / load the numba cache before any point is timed
     _solve_one(dict(Ca=1.0, B=0.1, KC=20.0, L=1.0, S=0.02, rho_ratio=0.9), 16, 16, 1e-2, None)
+    conn.send("ready")  # the parent starts the clock of a point only after this
     while True:
         task = conn.recv()
         if task is None:
@@ -263,6 +265,10 @@ def sweep(args, csv_path):
         parent, child = ctx.Pipe()
         proc = ctx.Process(target=_worker, args=(child, settings), daemon=True)
         proc.start()
+        # wait for the import and numba cache load (or compilation) before timing any point
+        if not parent.poll(600) or parent.recv() != "ready":
+            proc.kill()
+            raise RuntimeError("a stability-map worker did not start within 600 s")
         return dict(proc=proc, conn=parent, task=None, t0=0.0)
 
     workers = [start() for _ in range(nw)]
@@ -300,7 +306,7 @@ def sweep(args, csv_path):
                     w["proc"].kill()  # only this worker, by its own handle
                     w["proc"].join(5)
                     row = make_row(pid, kind, p, None, None, now - w["t0"])
-                    row["message_a"] = f"{reason} after {now - w['t0']:.0f} s"
+                    row["message_a"] = f"{reason} after {now - w['t0']:.1f} s"
                     w.update(start())
                 else:
                     continue

@@ -380,7 +380,7 @@ def _newton(N, h, ths, a, hvr, hvi, har, hai, t, tc, ts, nh, z0, dz, nz, ucos, u
 def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
               Ca, B, KC, L, S, rho_ratio, CD, CM, CF,
               z0, dz, nz, ucos, usin, wcos, wsin, theta_init, still_water, zbed,
-              rec, th_hist, xr_hist, xi_hist, ten_hist, cyc_metrics, max_seconds_steps):
+              rec, th_hist, xr_hist, xi_hist, ten_hist, cyc_metrics, work_cap):
     """Time-march one blade from rest to a periodic state.
 
     Returns (status, cycles, step_of_failure, newton_iterations_total, max_newton_used,
@@ -471,7 +471,9 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
         pow_sum = 0.0
         for j in range(steps):
             step += 1
-            if max_seconds_steps > 0 and step > max_seconds_steps:
+            # wall-time guard, counted in Newton passes (each costs ~N segment updates), which
+            # includes the extra work of sub-steps and difficult steps
+            if work_cap > 0 and total_newton + step > work_cap:
                 return TIME_LIMIT, cycle, step, total_newton, max_used, substeps
             t = step * dt
             if still_water:

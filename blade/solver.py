@@ -254,8 +254,10 @@ def _run(n, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton, Ca, B, 
     dz = float(z[1] - z[0]) if z.size > 1 else 1.0
     cap = 0
     if max_seconds is not None:
-        # wall-time guard in steps: calibrated from a conservative per-segment-step cost
-        cap = max(1, int(float(max_seconds) / (n * 2.0e-7)))
+        # the guard counts Newton passes plus steps; one pass over n segments costs well under
+        # n * 1.5e-7 s here, and the time already spent (earlier refinements) is deducted
+        left = float(max_seconds) - (time.perf_counter() - t_start)
+        cap = max(1, int(left / (n * 1.5e-7)))
     status, cycles, fail_step, newton_total, newton_max, substeps = K.run_blade(
         n, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
         Ca, B, KC, L, S, rho_ratio, cd, cm, cf,
