@@ -361,7 +361,6 @@ def report(csv_path, png_path, settings_label):
           f"errors: {'yes' if len(bad_out) == 0 else f'NO ({len(bad_out)} points)'}")
 
     conv = df[df.status_a == "converged"]
-    ref = pd.to_numeric(df.refinements_a, errors="coerce")
     print(f"\nrefinements used by the default run (converged points, {len(conv)}): " +
           ", ".join(f"{int(k)}x: {int(v)}" for k, v in
                     pd.to_numeric(conv.refinements_a).value_counts().sort_index().items()))

@@ -1,5 +1,4 @@
 """Effective-length tables: build/resume, shipped table sanity and accuracy, lookup API."""
-import warnings
 
 import numpy as np
 import pytest

@@ -1,7 +1,6 @@
 """`canopy run`: writes a netCDF and a figure; bad input writes nothing."""
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
