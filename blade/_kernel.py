@@ -44,6 +44,7 @@ DIVERGED = 2
 NEWTON_FAILED = 3
 TIME_LIMIT = 4
 THROUGH_BED = 5
+TOO_COARSE = 6   # the predictor error says the time step does not resolve the motion
 
 # indices into the per-step record array
 REC_FX, REC_FZ, REC_TIPX, REC_TIPZ, REC_FRIG, REC_POWER, REC_PRIG, REC_U0, \
@@ -324,12 +325,14 @@ def _newton(N, h, ths, a, hvr, hvi, har, hai, t, tc, ts, nh, z0, dz, nz, ucos, u
             nar, utr, Kb, Gr, Gi, A, Bt, T, R, y, alpha, betar, betai, gamma):
     """Quasi-Newton iterations for the angles at the new time level, from the guess in ths.
 
-    Returns (code, iterations, Fx, Fz): code 0 converged, 1 not converged, 2 blew up. The force
+    Returns (code, iterations, Fx, Fz, y1): code 0 converged, 1 not converged, 2 blew up; y1 is
+    the first correction, i.e. the predictor's error (an O(dt^3) local error indicator). The force
     arrays are left at the last iterate.
     """
     a2 = a * a
     Fx = 0.0
     Fz = 0.0
+    y1 = 0.0
     ih2 = 1.0 / (h * h)
     for it in range(max_newton):
         _positions(ths, N, h, xr, xi, cth, sth)
@@ -361,8 +364,10 @@ def _newton(N, h, ths, a, hvr, hvi, har, hai, t, tc, ts, nh, z0, dz, nz, ucos, u
             ay = abs(y[k])
             if ay > ymax:
                 ymax = ay
+        if it == 0:
+            y1 = ymax
         if not (ymax < 1e3):  # NaN or blow-up
-            return 2, it + 1, Fx, Fz
+            return 2, it + 1, Fx, Fz, y1
         # trust region: no iteration turns a segment by more than NEWTON_MAX_STEP
         lam = 1.0
         if ymax > NEWTON_MAX_STEP:
@@ -372,22 +377,24 @@ def _newton(N, h, ths, a, hvr, hvi, har, hai, t, tc, ts, nh, z0, dz, nz, ucos, u
         # newton_tol bounds the estimated remaining error: ymax^2 after the first correction
         # (quadratic convergence from the O(dt^3) predictor), ymax after later ones
         if lam == 1.0 and (ymax < newton_tol or (it == 0 and ymax * ymax < newton_tol)):
-            return 0, it + 1, Fx, Fz
-    return 1, max_newton, Fx, Fz
+            return 0, it + 1, Fx, Fz, y1
+    return 1, max_newton, Fx, Fz, y1
 
 
 @njit(cache=True)
 def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
               Ca, B, KC, L, S, rho_ratio, CD, CM, CF,
               z0, dz, nz, ucos, usin, wcos, wsin, theta_init, still_water, zbed,
-              rec, th_hist, xr_hist, xi_hist, ten_hist, cyc_metrics, work_cap):
+              rec, th_hist, xr_hist, xi_hist, ten_hist, cyc_metrics, work_cap,
+              predictor_limit):
     """Time-march one blade from rest to a periodic state.
 
     Returns (status, cycles, step_of_failure, newton_iterations_total, max_newton_used,
     backward-Euler sub-steps taken).
     ``rec`` (steps x NREC), ``th_hist``/``xr_hist``/``xi_hist``/``ten_hist`` (steps x N) hold the
-    last completed cycle; ``cyc_metrics`` (max_cycles x 3) the force RMS, tip excursion and
-    absorbed power of every cycle.
+    last completed cycle; ``cyc_metrics`` (max_cycles x 4) the force RMS, tip excursion, absorbed
+    power and largest predictor correction [rad] of every cycle. With ``predictor_limit > 0`` a
+    cycle whose largest correction exceeds it ends the run with TOO_COARSE.
     """
     nh = ucos.shape[1] - 1
     h = 1.0 / N
@@ -466,6 +473,7 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
     prev_exc = -1.0
     for cycle in range(max_cycles):
         sum_f2 = 0.0
+        pred_max = 0.0
         tip_min = 1e300
         tip_max = -1e300
         pow_sum = 0.0
@@ -507,7 +515,7 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                     # quadratic extrapolation: O(dt^3) predictor, so one or two Newton steps do
                     for k in range(N):
                         ths[k] = 3.0 * (theta[k] - th_old[k]) + th_old2[k]
-            code, its, Fx, Fz = _newton(
+            code, its, Fx, Fz, y1 = _newton(
                 N, h, ths, a, hvr, hvi, har, hai, t, tc, ts, nh, z0, dz, nz, ucos, usin, wcos,
                 wsin, ramp, dramp, cD, cF, cAM, cFK, mI, B, L, zbed, kbed, newton_tol, max_newton,
                 xr, xi, cth, sth, vr, vi, accr, acci, fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di,
@@ -515,6 +523,8 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
             total_newton += its
             if its > max_used:
                 max_used = its
+            if step > 3 and y1 > pred_max:
+                pred_max = y1
             if code == 0:
                 # final positions of the converged angles (kept for the acceptance below)
                 tipr, tipi = _positions(ths, N, h, xr, xi, cth, sth)
@@ -548,7 +558,7 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                             har[k] = a * hvr[k] - vsr[k] * a
                             hai[k] = a * hvi[k] - vsi[k] * a
                             ths[k] = thsub[k]
-                        code, its, Fx, Fz = _newton(
+                        code, its, Fx, Fz, y1s = _newton(
                             N, h, ths, a, hvr, hvi, har, hai, tsub, tc, ts, nh, z0, dz, nz, ucos,
                             usin, wcos, wsin, ramp, dramp, cD, cF, cAM, cFK, mI, B, L, zbed, kbed,
                             newton_tol, max_newton, xr, xi, cth, sth, vr, vi, accr, acci, fr, fi,
@@ -663,6 +673,11 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
         cyc_metrics[cycle, 0] = rms
         cyc_metrics[cycle, 1] = exc
         cyc_metrics[cycle, 2] = pw
+        cyc_metrics[cycle, 3] = pred_max
+        # accuracy control: the first Newton correction is the predictor's error; a fast event
+        # the step cannot resolve (a blade flipping over) shows as a correction of order 0.1 rad
+        if predictor_limit > 0.0 and pred_max > predictor_limit and not still_water:
+            return TOO_COARSE, cycle + 1, step, total_newton, max_used, substeps
         if cycle >= ramp_cycles + 1 and prev_rms >= 0.0:
             d1 = abs(rms - prev_rms) <= tol * max(abs(rms), 1e-12)
             d2 = abs(exc - prev_exc) <= tol * max(abs(exc), 1e-6 / L)

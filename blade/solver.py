@@ -28,6 +28,13 @@ DEFAULT_MAX_CYCLES = 80
 DEFAULT_NEWTON_TOL = 1e-6   # radians; Newton is quadratic, so the accepted iterate is far closer
 DEFAULT_MAX_NEWTON = 12
 MAX_REFINEMENTS = 3
+#: accuracy control: a cycle whose largest predictor correction (the first Newton correction, the
+#: O(dt^3) local error indicator) exceeds this [rad] is rerun with proportionally more steps.
+#: Calibrated in docs/performance.md: laboratory blades stay below 6e-3 rad even at 60 steps
+#: (le error <= 0.3 %); a field seagrass blade (Ca ~ 6e3) shows 0.7 rad at 120 steps (17 % error)
+#: and 0.07 rad at 960 (0.3 %).
+PREDICTOR_LIMIT = 0.1
+MAX_STEPS_PER_PERIOD = 1920
 
 SUMMARY_KEYS = ("force_rms", "force_max", "rigid_force_rms", "rigid_force_max", "le_rms", "le_max",
                 "le_dissipation", "tip_excursion", "cycles", "converged", "seconds")
@@ -139,7 +146,7 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
           n=DEFAULT_N, steps_per_period=DEFAULT_STEPS, forcing=None, tol=DEFAULT_TOL,
           max_cycles=DEFAULT_MAX_CYCLES, ramp_cycles=1, newton_tol=DEFAULT_NEWTON_TOL,
           max_newton=DEFAULT_MAX_NEWTON, theta0=None, still_water=False, adapt=True,
-          max_seconds=None, bed_gap=0.0) -> BladeResult:
+          max_seconds=None, bed_gap=0.0, accuracy_control=True) -> BladeResult:
     """Solve the Luhar & Nepf (2016) dynamic blade model to a periodic steady state.
 
     Parameters
@@ -183,6 +190,13 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
         (up to three times) before raising :class:`DivergenceError`.
     max_seconds : float, optional
         Wall-time guard: a run that would exceed it stops with ``converged = False``.
+    accuracy_control : bool
+        Rerun with more steps per period when the predictor error shows the step cannot resolve
+        the motion (fast flips of very flexible blades), up to 1920 steps per period. If the
+        refined run then fails (a whip the coarse step had damped out), the requested step is
+        used without the control and the result is flagged (``accuracy_fallback``) with a
+        warning. The summary reports ``steps_per_period`` actually used and ``predictor_error``
+        (largest per-step correction of the last cycle, rad).
     bed_gap : float
         Height of the blade base above the bed, over blade length (default 0: the blade grows
         from the bed). The bed is a stiff penalty surface; a blade pushed over lies on it.
@@ -215,14 +229,32 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
                   ramp_cycles=float(ramp_cycles), bed_gap=float(bed_gap))
     steps = steps_per_period
     refinements = 0
+    accuracy_refinements = 0
+    accuracy_fallback = False
+    control = accuracy_control and not still_water
     t_start = time.perf_counter()
     while True:
+        limit = PREDICTOR_LIMIT if (control and steps < MAX_STEPS_PER_PERIOD) else 0.0
         out = _run(n, steps, int(max_cycles), float(ramp_cycles), tol, newton_tol, int(max_newton),
                    Ca, B, KC, L, S, rho_ratio, cd, cm, cf, forcing, th0, still_water,
-                   max_seconds, t_start, bed_gap)
+                   max_seconds, t_start, bed_gap, limit)
         status, cycles, fail_step = out[0], out[1], out[2]
-        if status in (K.DIVERGED, K.NEWTON_FAILED, K.THROUGH_BED) and adapt \
-                and refinements < MAX_REFINEMENTS:
+        if status == K.TOO_COARSE:
+            # the indicator scales about like dt at such events: jump straight to enough steps
+            err = float(out[10][max(cycles - 1, 0), 3])
+            factor = 2 ** max(1, math.ceil(math.log2(err / PREDICTOR_LIMIT)))
+            steps = min(steps * factor, MAX_STEPS_PER_PERIOD)
+            accuracy_refinements += 1
+            continue
+        failed = status in (K.DIVERGED, K.NEWTON_FAILED, K.THROUGH_BED)
+        if failed and accuracy_refinements and not accuracy_fallback:
+            # resolving the fast motion made the run fail (a physical whip the coarse step
+            # damps out): fall back to the requested step without the control, and say so
+            steps = steps_per_period
+            control = False
+            accuracy_fallback = True
+            continue
+        if failed and adapt and refinements < MAX_REFINEMENTS:
             steps *= 2
             refinements += 1
             continue
@@ -239,17 +271,27 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
             f"n={n}, steps_per_period={steps} after {refinements} refinement(s); "
             "hint: try more steps per period (steps_per_period) or a finer grid (n)",
             time=t_fail, cycle=cycles + 1, params=params)
-    return _result(out, params, forcing, n, steps, refinements, seconds, status, still_water)
+    res = _result(out, params, forcing, n, steps, refinements, seconds, status, still_water)
+    res.summary["accuracy_refinements"] = accuracy_refinements
+    res.summary["accuracy_fallback"] = accuracy_fallback
+    if accuracy_fallback or (control and res.summary["predictor_error"] > PREDICTOR_LIMIT):
+        warnings.warn(f"blade solver could not resolve the fast motion of this blade (largest "
+                      f"predictor correction {res.summary['predictor_error']:.3g} rad > "
+                      f"{PREDICTOR_LIMIT} rad at {steps} steps per period; Ca={Ca:g}, L={L:g}): "
+                      "the result may carry a time-step error of several percent",
+                      RuntimeWarning, stacklevel=2)
+    return res
 
 
 def _run(n, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton, Ca, B, KC, L, S,
-         rho_ratio, cd, cm, cf, forcing, th0, still_water, max_seconds, t_start, bed_gap):
+         rho_ratio, cd, cm, cf, forcing, th0, still_water, max_seconds, t_start, bed_gap,
+         predictor_limit=0.0):
     rec = np.zeros((steps, K.NREC))
     th = np.zeros((steps, n))
     xr = np.zeros((steps, n))
     xi = np.zeros((steps, n))
     ten = np.zeros((steps, n))
-    cyc = np.zeros((max_cycles, 3))
+    cyc = np.zeros((max_cycles, 4))
     z = forcing.z
     dz = float(z[1] - z[0]) if z.size > 1 else 1.0
     cap = 0
@@ -262,7 +304,8 @@ def _run(n, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton, Ca, B, 
         n, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
         Ca, B, KC, L, S, rho_ratio, cd, cm, cf,
         float(z[0]), dz, int(z.size), forcing.u_cos, forcing.u_sin, forcing.w_cos, forcing.w_sin,
-        th0, bool(still_water), -float(bed_gap), rec, th, xr, xi, ten, cyc, cap)
+        th0, bool(still_water), -float(bed_gap), rec, th, xr, xi, ten, cyc, cap,
+        float(predictor_limit))
     return (status, cycles, fail_step, newton_total, newton_max, rec, th, xr, xi, ten, cyc,
             substeps)
 
@@ -314,6 +357,7 @@ def _result(out, params, forcing, n, steps, refinements, seconds, status, still_
         "newton_iterations_mean": float(newton_total) / max(1, fail_step),
         "newton_iterations_max": int(newton_max),
         "substeps": int(substeps),
+        "predictor_error": float(cyc[max(min(cycles, cyc.shape[0]) - 1, 0), 3]),
     }
     if still_water:
         for k in ("le_rms", "le_max", "le_dissipation"):

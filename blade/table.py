@@ -54,6 +54,10 @@ class TableSpec:
     max_cycles: int = 150
     CF: float = 0.1
     CM: float | None = None  # None: the KC law of blade.coefficients
+    #: rerun points whose predictor error shows an unresolved fast motion with more steps (the
+    #: single-solve default). Off for the shipped table (built before it existed); on makes the
+    #: large-Ca entries accurate at several times the build cost (docs/tables.md).
+    accuracy_control: bool = False
     chunk: int = 256
 
     def __post_init__(self):
@@ -74,6 +78,8 @@ class TableSpec:
         from .solver import SOLVER_VERSION
         d = asdict(self)
         d.pop("chunk")
+        if not d["accuracy_control"]:
+            d.pop("accuracy_control")  # tables built before the option existed keep their hash
         d["solver_version"] = SOLVER_VERSION
         return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
 
@@ -91,7 +97,8 @@ def _solve_point(Ca, B, L, KC, spec: dict):
             warnings.simplefilter("ignore", RuntimeWarning)
             r = solve(Ca, B, KC, L, spec["S"], spec["rho_ratio"], CM=spec["CM"], CF=spec["CF"],
                       n=spec["n"], steps_per_period=spec["steps_per_period"], tol=spec["tol"],
-                      max_cycles=spec["max_cycles"])
+                      max_cycles=spec["max_cycles"],
+                      accuracy_control=spec.get("accuracy_control", False))
         s = r.summary
         status = 0 if s["converged"] else 1
         return (s["le_rms"], s["le_max"], s["le_dissipation"], s["tip_excursion"], status,
@@ -306,6 +313,7 @@ def _assemble(spec: TableSpec, pts, done):
         "coefficient_models": describe_models(None, spec.CM, spec.CF),
         "n": spec.n, "steps_per_period": spec.steps_per_period, "tol": spec.tol,
         "max_cycles": spec.max_cycles, "solver_version": SOLVER_VERSION,
+        "accuracy_control": int(spec.accuracy_control),
         "fingerprint": spec.fingerprint(),
         "interpolation": "multilinear in log(le) over log(Ca), log(B), log(L), log(KC)",
         "reference": "Luhar & Nepf (2016) J. Fluids Struct. 61, 20-41",
@@ -651,7 +659,8 @@ def check_accuracy(points=200, seed=1, kind="dissipation", table=None):
                 r = solve(p["Ca"], p["B"], p["KC"], p["L"], ds.attrs["S"], ds.attrs["rho_ratio"],
                           CF=ds.attrs["CF"], n=int(ds.attrs["n"]),
                           steps_per_period=int(ds.attrs["steps_per_period"]),
-                          tol=float(ds.attrs["tol"]), max_cycles=int(ds.attrs["max_cycles"]))
+                          tol=float(ds.attrs["tol"]), max_cycles=int(ds.attrs["max_cycles"]),
+                          accuracy_control=bool(ds.attrs.get("accuracy_control", 0)))
         except SolverError:
             failed += 1
             continue
