@@ -197,6 +197,9 @@ def main(argv=None):
     except (ValueError, FileNotFoundError) as exc:
         print(f"blade {a.cmd}: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # output piped into `head` and the like
+        sys.stderr.close()
+        return 0
 
 
 if __name__ == "__main__":
