@@ -24,10 +24,8 @@ Run:  python benchmarks/bench_solver.py            (about 1 minute)
 from __future__ import annotations
 
 import argparse
-import hashlib
 import json
 import os
-import platform
 import re
 import statistics
 import subprocess
@@ -36,49 +34,14 @@ import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
 #: where `blade` is imported from: the working tree, or a frozen copy (BLADE_CODE_DIR=/path,
 #: a directory holding blade/ and optionally a COMMIT file) so that every script of a run
 #: measures the same code while the working tree changes
-CODE = Path(os.environ.get("BLADE_CODE_DIR", ROOT)).resolve()
+from _bench_common import CODE, code_version, machine_info  # noqa: E402
 sys.path.insert(0, str(CODE))
 
 CASE = dict(Ca=36.0, B=0.15, KC=20.6, L=3.03, S=0.02, rho_ratio=0.95)
 TARGET_MS = 30.0
-
-
-# --------------------------------------------------------------------------- machine / code id
-def machine():
-    model = platform.processor() or "?"
-    try:
-        for line in subprocess.run(["lscpu"], capture_output=True, text=True,
-                                   timeout=10).stdout.splitlines():
-            if line.lower().startswith("model name"):
-                model = line.split(":", 1)[1].strip()
-    except (OSError, subprocess.SubprocessError):
-        pass
-    return dict(nproc=os.cpu_count(), cpu=model, python=platform.python_version(),
-                load=os.getloadavg())
-
-
-def code_version():
-    h = hashlib.sha256()
-    for name in ("_kernel.py", "solver.py"):
-        h.update((CODE / "blade" / name).read_bytes())
-    if CODE != ROOT:
-        c = CODE / "COMMIT"
-        tag = c.read_text().strip() if c.is_file() else "?"
-        return f"frozen copy {CODE} of {tag}, blade/_kernel.py+solver.py sha256 {h.hexdigest()[:12]}"
-    try:  # read-only git queries
-        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT,
-                                capture_output=True, text=True, timeout=10).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--", "blade/_kernel.py",
-                                "blade/solver.py"], cwd=ROOT, capture_output=True, text=True,
-                               timeout=10).stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        commit, dirty = "?", ""
-    return f"{commit or '?'}{' + uncommitted changes' if dirty else ''}, " \
-           f"blade/_kernel.py+solver.py sha256 {h.hexdigest()[:12]}"
 
 
 # --------------------------------------------------------------------------- compile time
@@ -278,7 +241,7 @@ def main(argv=None):
     ap.add_argument("--json", help="also write the results to this JSON file")
     args = ap.parse_args(argv)
     runs = max(5, args.runs)
-    m = machine()
+    m = machine_info()
     print("Blade solver benchmark: 20 cm HDPE blade, T = 2 s, a = 4 cm "
           "(Ca=36, B=0.15, KC=20.6, L=3.03, S=0.02, rho_ratio=0.95), sinusoidal forcing")
     print(f"machine: nproc={m['nproc']}, CPU {m['cpu']}, python {m['python']}, "

@@ -37,22 +37,17 @@ Run:  python benchmarks/error_vs_runtime.py            (full sweep, about 5 minu
 from __future__ import annotations
 
 import argparse
-import hashlib
 import math
 import os
-import platform
 import statistics
-import subprocess
 import sys
 import time
 import warnings
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
 #: where `blade` is imported from: the working tree, or a frozen copy (BLADE_CODE_DIR=/path,
 #: a directory holding blade/ and optionally a COMMIT file) so that every script of a run
 #: measures the same code while the working tree changes
-CODE = Path(os.environ.get("BLADE_CODE_DIR", ROOT)).resolve()
+from _bench_common import CODE, ROOT, code_version, machine_info  # noqa: E402
 sys.path.insert(0, str(CODE))
 FIG = ROOT / "docs" / "figures"
 
@@ -72,39 +67,6 @@ FIELD_CASE = ("field check: 50 cm seagrass", "seagrass-l50-T4-U0.3",
 QUANTITIES = ("le_dissipation", "le_rms", "tip_excursion")
 TARGETS = {"single solves": 0.005, "table builds": 0.01}
 CURRENT_DEFAULT = (128, 120, 1e-4)
-
-
-def machine():
-    model = platform.processor() or "?"
-    try:
-        for line in subprocess.run(["lscpu"], capture_output=True, text=True,
-                                   timeout=10).stdout.splitlines():
-            if line.lower().startswith("model name"):
-                model = line.split(":", 1)[1].strip()
-    except (OSError, subprocess.SubprocessError):
-        pass
-    return f"nproc={os.cpu_count()}, CPU {model}, python {platform.python_version()}, " \
-           f"load average {os.getloadavg()[0]:.2f}"
-
-
-def code_version():
-    h = hashlib.sha256()
-    for name in ("_kernel.py", "solver.py"):
-        h.update((CODE / "blade" / name).read_bytes())
-    if CODE != ROOT:
-        c = CODE / "COMMIT"
-        tag = c.read_text().strip() if c.is_file() else "?"
-        return f"frozen copy {CODE} of {tag}, blade/_kernel.py+solver.py sha256 {h.hexdigest()[:12]}"
-    try:
-        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT,
-                                capture_output=True, text=True, timeout=10).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--", "blade/_kernel.py",
-                                "blade/solver.py"], cwd=ROOT, capture_output=True, text=True,
-                               timeout=10).stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        commit, dirty = "?", ""
-    return f"{commit or '?'}{' + uncommitted changes' if dirty else ''}, " \
-           f"blade/_kernel.py+solver.py sha256 {h.hexdigest()[:12]}"
 
 
 def load_cases():
@@ -274,7 +236,9 @@ def main(argv=None):
 
     t_all = time.perf_counter()
     print("Blade solver: error against run time" + (" (--quick)" if args.quick else ""))
-    print(f"machine: {machine()}")
+    m = machine_info()
+    print(f"machine: nproc={m['nproc']}, CPU {m['cpu']}, python {m['python']}, "
+          f"load average {m['load'][0]:.2f}")
     print(f"code: {code_version()}")
     cases = load_cases()
     fcase = None if args.no_field_case else field_case()

@@ -43,20 +43,17 @@ from __future__ import annotations
 
 import argparse
 import csv
-import hashlib
 import math
 import multiprocessing as mp
 import os
 import sys
 import time
 import traceback
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
 #: where `blade` is imported from: the working tree, or a frozen copy (BLADE_CODE_DIR=/path,
 #: a directory holding blade/ and optionally a COMMIT file) so that every script of a run
 #: measures the same code while the working tree changes
-CODE = Path(os.environ.get("BLADE_CODE_DIR", ROOT)).resolve()
+from _bench_common import CODE, ROOT, code_version  # noqa: E402
 FIG = ROOT / "docs" / "figures"
 
 WIDE = dict(Ca=(1e-3, 1e6), L=(0.05, 200.0), KC=(0.5, 2000.0), B=(1e-3, 1e3), S=(0.002, 0.5),
@@ -85,27 +82,6 @@ CATEGORIES = [  # (name, colour, marker) in legend order
     ("non-finite result", "magenta", "*"),
     ("timeout (killed)", "tab:gray", "D"),
 ]
-
-
-def code_version():
-    h = hashlib.sha256()
-    for name in ("_kernel.py", "solver.py"):
-        h.update((CODE / "blade" / name).read_bytes())
-    if CODE != ROOT:
-        c = CODE / "COMMIT"
-        tag = c.read_text().strip() if c.is_file() else "?"
-        return f"frozen copy {CODE} of {tag}, blade/_kernel.py+solver.py sha256 {h.hexdigest()[:12]}"
-    try:
-        import subprocess
-        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT,
-                                capture_output=True, text=True, timeout=10).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--", "blade/_kernel.py",
-                                "blade/solver.py"], cwd=ROOT, capture_output=True, text=True,
-                               timeout=10).stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        commit, dirty = "?", ""
-    return f"{commit or '?'}{' + uncommitted changes' if dirty else ''}, " \
-           f"blade/_kernel.py+solver.py sha256 {h.hexdigest()[:12]}"
 
 
 def in_field(p):

@@ -1,0 +1,56 @@
+"""What the benchmark scripts share: where `blade` is measured from, and how the machine and the
+code are identified in their output.
+
+``BLADE_CODE_DIR=/path`` points the scripts at a frozen copy of the code (see
+docs/performance.md, "How to re-run"); each script decides itself when to put it on sys.path.
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+import platform
+import subprocess
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+CODE = Path(os.environ.get("BLADE_CODE_DIR", ROOT)).resolve()
+
+
+def cpu_model():
+    """The CPU model name from ``lscpu`` (``platform.processor()`` where lscpu is missing)."""
+    model = platform.processor() or "?"
+    try:
+        for line in subprocess.run(["lscpu"], capture_output=True, text=True,
+                                   timeout=10).stdout.splitlines():
+            if line.lower().startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+    except (OSError, subprocess.SubprocessError):
+        pass
+    return model
+
+
+def machine_info():
+    """Cores, CPU, Python and load average, as a dict."""
+    return dict(nproc=os.cpu_count(), cpu=cpu_model(), python=platform.python_version(),
+                load=os.getloadavg())
+
+
+def code_version():
+    """Commit (or frozen copy) and the sha256 of blade/_kernel.py + blade/solver.py."""
+    h = hashlib.sha256()
+    for name in ("_kernel.py", "solver.py"):
+        h.update((CODE / "blade" / name).read_bytes())
+    if CODE != ROOT:
+        c = CODE / "COMMIT"
+        tag = c.read_text().strip() if c.is_file() else "?"
+        return f"frozen copy {CODE} of {tag}, blade/_kernel.py+solver.py sha256 {h.hexdigest()[:12]}"
+    try:  # read-only git queries
+        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT,
+                                capture_output=True, text=True, timeout=10).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--", "blade/_kernel.py",
+                                "blade/solver.py"], cwd=ROOT, capture_output=True, text=True,
+                               timeout=10).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        commit, dirty = "?", ""
+    return f"{commit or '?'}{' + uncommitted changes' if dirty else ''}, " \
+           f"blade/_kernel.py+solver.py sha256 {h.hexdigest()[:12]}"
