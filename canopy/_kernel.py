@@ -303,6 +303,16 @@ def group_velocity_k(omega, k, h):
 
 
 @njit(cache=True)
+def _decay_rate(rb, rf, rv, cg, lam):
+    """Spatial decay rate of the energy flux per frequency, lam = (sum of the sink rates) / c_g."""
+    for f in range(lam.shape[0]):
+        tot = rb[f] + rf[f]
+        for c in range(rv.shape[0]):
+            tot += rv[c, f]
+        lam[f] = tot / cg[f]
+
+
+@njit(cache=True)
 def march(x, h, k, cg, sigma, wf, F0, veg_form, cell_on, node_on, cdbn, zb, ztop, nz,
           brk_model, brk_alpha, brk_gamma, brk_B, fric_model, fric_c, fric_kn, g, theta, maxsub,
           E_out, Dveg, Dbrk, Dfric, Qb, nsub):
@@ -372,11 +382,8 @@ def march(x, h, k, cg, sigma, wf, F0, veg_form, cell_on, node_on, cdbn, zb, ztop
             m0 += wf[f] * E[f]
         dx = x[i + 1] - x[i]
         smax = 0.0
+        _decay_rate(rb, rf, rv, cg[i], lam0)
         for f in range(nf):
-            tot = rb[f] + rf[f]
-            for c in range(ncomp):
-                tot += rv[c, f]
-            lam0[f] = tot / cg[i, f]
             if wf[f] * E[f] > 1e-6 * m0 and lam0[f] * dx > smax:
                 smax = lam0[f] * dx
         n = 1
@@ -414,11 +421,7 @@ def march(x, h, k, cg, sigma, wf, F0, veg_form, cell_on, node_on, cdbn, zb, ztop
             rates(E1, wf, sigma, k_p, h1, veg_form, on_cell, cd_p, zb, zt_p, nz,
                   brk_model, brk_alpha, brk_gamma, brk_B, fric_model, fric_c, fric_kn, g,
                   rv, rb, rf, w_nz, w1, w2, w3, w4, w5)
-            for f in range(nf):
-                tot = rb[f] + rf[f]
-                for c in range(ncomp):
-                    tot += rv[c, f]
-                lam1[f] = tot / cg_p[f]
+            _decay_rate(rb, rf, rv, cg_p, lam1)
             # corrector
             for f in range(nf):
                 F[f] = F[f] * math.exp(-0.5 * (lam0[f] + lam1[f]) * ddx)
@@ -428,11 +431,7 @@ def march(x, h, k, cg, sigma, wf, F0, veg_form, cell_on, node_on, cdbn, zb, ztop
                 rates(E1, wf, sigma, k_p, h1, veg_form, on_cell, cd_p, zb, zt_p, nz,
                       brk_model, brk_alpha, brk_gamma, brk_B, fric_model, fric_c, fric_kn, g,
                       rv, rb, rf, w_nz, w1, w2, w3, w4, w5)
-                for f in range(nf):
-                    tot = rb[f] + rf[f]
-                    for c in range(ncomp):
-                        tot += rv[c, f]
-                    lam0[f] = tot / cg_p[f]
+                _decay_rate(rb, rf, rv, cg_p, lam0)
 
 
 def point_rates(E, wf, sigma, k, h, veg_form, on, cdbn, zb, ztop, nz=33, brk_model=0,
