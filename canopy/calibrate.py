@@ -438,7 +438,7 @@ def register(subparsers):
 
 
 def cmd_calibrate(args):
-    from .errors import ScenarioError
+    from .errors import ScenarioError, print_warnings
     from .compare import parse_methods
     from .scenario import load_scenario
 
@@ -469,11 +469,9 @@ def cmd_calibrate(args):
             plan = load_scenario(args.scenario)
             check_observations(args.observed, plan)
         except (ScenarioError, MethodError, ObservationError) as exc:
-            for w in caught:
-                print(f"canopy: warning: {w.message}", file=sys.stderr)
+            print_warnings(caught)
             return err(exc)
-    for w in caught:
-        print(f"canopy: warning: {w.message}", file=sys.stderr)
+    print_warnings(caught)
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")

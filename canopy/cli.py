@@ -43,8 +43,9 @@ def register(subparsers):
 
 
 def cmd_run(args):
-    from .errors import ScenarioError
-    from .output import _temp_beside
+    from .errors import ScenarioError, print_warnings
+    from .output import write_dataset_and_figure
+    from .plots import plot_transect
     from .scenario import load_scenario
 
     out_path = args.output or Path(args.scenario.stem + ".nc")
@@ -57,10 +58,10 @@ def cmd_run(args):
         try:
             plan = load_scenario(args.scenario)
         except ScenarioError as err:
-            _print_warnings(caught)
+            print_warnings(caught)
             print(f"canopy: error: {err}", file=sys.stderr)
             return 2
-    _print_warnings(caught)
+    print_warnings(caught)
     if not args.quiet:
         print(plan.summary())
     from .transect import run
@@ -69,30 +70,9 @@ def cmd_run(args):
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             ds = run(plan)
-        _print_warnings(caught)
-        # render everything to temporary files first; replace the targets only when all exist
-        import os
-
-        from .plots import plot_transect
-
-        temps = []
-        try:
-            out_path.parent.mkdir(parents=True, exist_ok=True)
-            tmp_nc = _temp_beside(out_path, ".nc")
-            temps.append(tmp_nc)
-            ds.to_netcdf(tmp_nc, engine="h5netcdf")
-            if args.plot:
-                args.plot.parent.mkdir(parents=True, exist_ok=True)
-                tmp_png = _temp_beside(args.plot, args.plot.suffix or ".png")
-                temps.append(tmp_png)
-                fig = plot_transect(ds, title=ds.attrs.get("title"))
-                fig.savefig(tmp_png, dpi=120, format=(args.plot.suffix.lstrip(".") or "png"))
-                os.replace(tmp_png, args.plot)
-            os.replace(tmp_nc, out_path)
-        finally:
-            for t in temps:
-                if t.exists():
-                    t.unlink()
+        print_warnings(caught)
+        write_dataset_and_figure(ds, out_path, args.plot,
+                                 lambda d: plot_transect(d, title=d.attrs.get("title")))
     except (RuntimeError, ValueError, OSError) as exc:
         print(f"canopy: error: {exc}", file=sys.stderr)
         return 1
@@ -104,11 +84,6 @@ def cmd_run(args):
             print(f"H: {float(ds.height[0]):.4g} m -> {float(ds.height[-1]):.4g} m")
         print(f"wrote {out_path}" + (f" and {args.plot}" if args.plot else ""))
     return 0
-
-
-def _print_warnings(caught):
-    for w in caught:
-        print(f"canopy: warning: {w.message}", file=sys.stderr)
 
 
 def build_parser():

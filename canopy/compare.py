@@ -806,28 +806,13 @@ def register(subparsers):
     return p
 
 
-def _umask_mode(path):
-    """Give a temporary file (created 0600) the permissions of a normally created file."""
-    mask = os.umask(0)
-    os.umask(mask)
-    try:
-        os.chmod(path, 0o666 & ~mask)
-    except OSError:
-        pass
-
-
 def _err(msg):
     print(f"canopy: error: {msg}", file=sys.stderr)
 
 
-def _print_caught(caught):
-    for w in caught:
-        print(f"canopy: warning: {w.message}", file=sys.stderr)
-
-
 def cmd_compare(args):
-    from .errors import ScenarioError
-    from .output import _temp_beside
+    from .errors import ScenarioError, print_warnings
+    from .output import write_dataset_and_figure
 
     out_path = args.output or Path(args.scenario.stem + "_compare.nc")
     for target in [out_path] + ([args.plot] if args.plot else []):
@@ -840,10 +825,10 @@ def cmd_compare(args):
         try:
             plan, ms, variants, obs = prepare(args.scenario, methods, args.observed)
         except (ScenarioError, MethodError, ObservationError) as err:
-            _print_caught(caught)
+            print_warnings(caught)
             _err(err)
             return 2
-    _print_caught(caught)
+    print_warnings(caught)
     for m in ms:
         if m.note:
             print(f"canopy: note: {m.note}", file=sys.stderr)
@@ -851,27 +836,8 @@ def cmd_compare(args):
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             ds = compare(plan, ms, obs)
-        _print_caught(caught)
-        temps = []
-        try:
-            out_path.parent.mkdir(parents=True, exist_ok=True)
-            tmp_nc = _temp_beside(out_path, ".nc")
-            temps.append(tmp_nc)
-            ds.to_netcdf(tmp_nc, engine="h5netcdf")
-            _umask_mode(tmp_nc)
-            if args.plot:
-                args.plot.parent.mkdir(parents=True, exist_ok=True)
-                tmp_png = _temp_beside(args.plot, args.plot.suffix or ".png")
-                temps.append(tmp_png)
-                fig = plot_compare(ds)
-                fig.savefig(tmp_png, dpi=120, format=(args.plot.suffix.lstrip(".") or "png"))
-                _umask_mode(tmp_png)
-                os.replace(tmp_png, args.plot)
-            os.replace(tmp_nc, out_path)
-        finally:
-            for t in temps:
-                if t.exists():
-                    t.unlink()
+        print_warnings(caught)
+        write_dataset_and_figure(ds, out_path, args.plot, plot_compare)
     except (RuntimeError, ValueError, OSError) as exc:
         _err(exc)
         return 1

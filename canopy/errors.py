@@ -52,3 +52,10 @@ def warn_input(key, value, problem, fix="", file=None, stacklevel=3):
     """Emit a :class:`CanopyInputWarning` worded like :class:`ScenarioError`."""
     msg = ScenarioError(key, value, problem, fix, file)._text()
     warnings.warn(msg, CanopyInputWarning, stacklevel=stacklevel)
+
+
+def print_warnings(caught):
+    """Print warnings recorded by ``warnings.catch_warnings(record=True)`` for the command line."""
+    import sys
+    for w in caught:
+        print(f"canopy: warning: {w.message}", file=sys.stderr)
