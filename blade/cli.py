@@ -37,6 +37,7 @@ def _add_solve(sub):
 
 def _cmd_solve(a):
     from . import solver, forcing
+    from ._io import write_netcdf
     kw = {"CD": a.CD, "CM": a.CM, "CF": a.CF}
     if a.n:
         kw["n"] = a.n
@@ -65,7 +66,7 @@ def _cmd_solve(a):
             raise SystemExit(f"blade solve: give {', '.join(missing)} (or the dimensional form)")
         res = solver.solve(a.Ca, a.B, a.KC, a.L, a.S, a.rho_ratio, **kw)
     if a.output:
-        _write_atomic(res.to_dataset(), a.output)
+        write_netcdf(res.to_dataset(), a.output)
     if a.plot:
         res.plot(a.plot)
     if a.json:
@@ -74,21 +75,6 @@ def _cmd_solve(a):
         for k, v in res.summary.items():
             print(f"{k:>24}: {v:.6g}" if isinstance(v, float) else f"{k:>24}: {v}")
     return 0
-
-
-def _write_atomic(ds, path):
-    import os
-    import tempfile
-    from pathlib import Path
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".", suffix=".nc.tmp")
-    os.close(fd)
-    try:
-        ds.to_netcdf(tmp, engine="h5netcdf")
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def _add_table(sub):

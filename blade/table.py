@@ -14,7 +14,6 @@ import hashlib
 import json
 import math
 import os
-import tempfile
 import warnings
 from dataclasses import dataclass, asdict, field
 from pathlib import Path
@@ -22,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _lookup_kernel as LK
+from ._io import atomic_path, write_netcdf, write_text
 from .model import dimensionless_groups, RHO_FRESHWATER, GRAVITY
 
 KINDS = {"dissipation": "le_dissipation", "rms": "le_rms", "max": "le_max"}
@@ -138,7 +138,7 @@ class _PartialStore:
                     f"chunk {self.spec.chunk}); delete it or rebuild with the same settings")
         else:
             self.dir.mkdir(parents=True)
-            _atomic_write_text(manifest, json.dumps({"fingerprint": self.fp,
+            write_text(manifest, json.dumps({"fingerprint": self.fp,
                                                      "chunk": self.spec.chunk,
                                                      "spec": asdict(self.spec)}))
 
@@ -163,24 +163,13 @@ class _PartialStore:
         return done
 
     def save(self, cid, idx, vals):
-        f = self.dir / f"chunk_{cid:06d}.npz"
-        fd, tmp = tempfile.mkstemp(dir=self.dir, suffix=".tmp.npz")
-        os.close(fd)
-        np.savez(tmp, idx=idx, vals=vals, fingerprint=np.array(self.fp))
-        os.replace(tmp, f)
+        with atomic_path(self.dir / f"chunk_{cid:06d}.npz", ".tmp.npz") as tmp:
+            np.savez(tmp, idx=idx, vals=vals, fingerprint=np.array(self.fp))
 
     def remove(self):
         for f in self.dir.glob("*"):
             f.unlink()
         self.dir.rmdir()
-
-
-def _atomic_write_text(path, text):
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-    with os.fdopen(fd, "w") as fh:
-        fh.write(text)
-    os.replace(tmp, path)
 
 
 def build(out_path, spec: TableSpec | None = None, *, workers=None, scheduler=None,
@@ -350,20 +339,11 @@ def _fill_failed(grid, spec):
 
 def write_table(ds, path):
     """Write a table to netCDF atomically (temporary file, then rename)."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".nc.tmp")
-    os.close(fd)
-    try:
-        out = ds.copy()
-        out["converged"] = out["converged"].astype("int8")
-        if "filled" in out:
-            out["filled"] = out["filled"].astype("int8")
-        out.to_netcdf(tmp, engine="h5netcdf")
-        os.chmod(tmp, 0o644)  # mkstemp makes it private; a table is meant to be shared
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    out = ds.copy()
+    out["converged"] = out["converged"].astype("int8")
+    if "filled" in out:
+        out["filled"] = out["filled"].astype("int8")
+    write_netcdf(out, path)
 
 
 def open_table(path):
@@ -556,7 +536,7 @@ def _direct(ca, b, l_, kc, var, S=None, rho_ratio=None, **solve_kwargs):
         if summary is None:
             r = solve(ca[i], b[i], kc[i], l_[i], S, rho_ratio, **solve_kwargs)
             summary = {k: v for k, v in r.summary.items() if isinstance(v, (int, float, bool))}
-            _atomic_write_text(f, json.dumps(summary))
+            write_text(f, json.dumps(summary))
         out[i] = summary[var]
     return out
 
