@@ -319,6 +319,29 @@ def _rigid_reference(N, h, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin, ramp,
 
 
 @njit(cache=True)
+def _kinematics(N, a, xr, xi, hvr, hvi, har, hai, vr, vi, accr, acci):
+    """Velocity and acceleration at the new level from its positions and the BDF history:
+    v = a x + hv, acc = a^2 x + ha."""
+    a2 = a * a
+    for k in range(N):
+        vr[k] = a * xr[k] + hvr[k]
+        vi[k] = a * xi[k] + hvi[k]
+        accr[k] = a2 * xr[k] + har[k]
+        acci[k] = a2 * xi[k] + hai[k]
+
+
+@njit(cache=True)
+def _history_bdf1(N, a, xr, xi, vr, vi, hvr, hvi, har, hai):
+    """BDF1 (backward Euler) history terms from the last state (x, v): with a = 1/dt,
+    v_new = a x_new - a x and acc_new = (v_new - v) a = a^2 x_new + a hv - a v."""
+    for k in range(N):
+        hvr[k] = -xr[k] * a
+        hvi[k] = -xi[k] * a
+        har[k] = a * hvr[k] - vr[k] * a
+        hai[k] = a * hvi[k] - vi[k] * a
+
+
+@njit(cache=True)
 def _newton(N, h, ths, a, hvr, hvi, har, hai, t, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin,
             ramp, dramp, cD, cF, cAM, cFK, mI, B, L, zbed, kbed, newton_tol, max_newton,
             xr, xi, cth, sth, vr, vi, accr, acci, fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di,
@@ -336,11 +359,7 @@ def _newton(N, h, ths, a, hvr, hvi, har, hai, t, tc, ts, nh, z0, dz, nz, ucos, u
     ih2 = 1.0 / (h * h)
     for it in range(max_newton):
         _positions(ths, N, h, xr, xi, cth, sth)
-        for k in range(N):
-            vr[k] = a * xr[k] + hvr[k]
-            vi[k] = a * xi[k] + hvi[k]
-            accr[k] = a2 * xr[k] + har[k]
-            acci[k] = a2 * xi[k] + hai[k]
+        _kinematics(N, a, xr, xi, hvr, hvi, har, hai, vr, vi, accr, acci)
         _forces(N, h, ths, cth, sth, xr, xi, vr, vi, accr, acci, t, tc, ts, nh, z0, dz,
                 nz, ucos, usin, wcos, wsin, ramp, dramp, cD, cF, cAM, cFK, mI, B, L,
                 fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di, nar, utr, zbed, kbed, Kb)
@@ -492,12 +511,7 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
             first = step == 1
             if first:
                 a = 1.0 / dt
-                for k in range(N):
-                    hvr[k] = -x1r[k] * a
-                    hvi[k] = -x1i[k] * a
-                    # acc = (v - v1)/dt = a (a x + hv) - v1 a
-                    har[k] = a * hvr[k] - v1r[k] * a
-                    hai[k] = a * hvi[k] - v1i[k] * a
+                _history_bdf1(N, a, x1r, x1i, v1r, v1i, hvr, hvi, har, hai)
                 for k in range(N):
                     ths[k] = theta[k]
             else:
@@ -552,11 +566,8 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                             ramp, dramp = _ramp(tsub, t_ramp)
                         _harmonic_factors(tsub, nh, tc, ts)
                         a = m / dt
+                        _history_bdf1(N, a, xsr, xsi, vsr, vsi, hvr, hvi, har, hai)
                         for k in range(N):
-                            hvr[k] = -xsr[k] * a
-                            hvi[k] = -xsi[k] * a
-                            har[k] = a * hvr[k] - vsr[k] * a
-                            hai[k] = a * hvi[k] - vsi[k] * a
                             ths[k] = thsub[k]
                         code, its, Fx, Fz, y1s = _newton(
                             N, h, ths, a, hvr, hvi, har, hai, tsub, tc, ts, nh, z0, dz, nz, ucos,
@@ -592,7 +603,6 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                         return THROUGH_BED, cycle, step, total_newton, max_used, substeps
                     return NEWTON_FAILED, cycle, step, total_newton, max_used, substeps
                 tipr, tipi = _positions(ths, N, h, xr, xi, cth, sth)
-            a2 = a * a
             # accept the step: positions, velocities, accelerations and forces are recomputed at
             # the accepted angles. (The last iterate is not good enough for the diagnostics: the
             # inertia terms carry 1/dt^2, so an angle error of newton_tol can move the force by
@@ -601,11 +611,7 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                 th_old2[k] = th_old[k]
                 th_old[k] = theta[k]
                 theta[k] = ths[k]
-            for k in range(N):
-                vr[k] = a * xr[k] + hvr[k]
-                vi[k] = a * xi[k] + hvi[k]
-                accr[k] = a2 * xr[k] + har[k]
-                acci[k] = a2 * xi[k] + hai[k]
+            _kinematics(N, a, xr, xi, hvr, hvi, har, hai, vr, vi, accr, acci)
             _forces(N, h, theta, cth, sth, xr, xi, vr, vi, accr, acci, t, tc, ts, nh, z0, dz, nz,
                     ucos, usin, wcos, wsin, ramp, dramp, cD, cF, cAM, cFK, mI, B, L,
                     fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di, nar, utr, zbed, kbed, Kb)
