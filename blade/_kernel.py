@@ -17,8 +17,9 @@ Discretisation (see docs/numerics.md for the derivation)
 * Time: BDF2 on the positions (``x_t``, ``x_tt`` are BDF2 differences of the exact positions, so
   centripetal terms come for free); BDF1 on the very first step. Each step is solved by a
   quasi-Newton iteration on the angles: quadratic drag and friction are linearised exactly in the
-  relative velocity (Newton), the tension enters through the rotation of the internal force, the
-  direction of the external forces is frozen within an iteration.
+  relative velocity (Newton), the tension enters through the rotation of the internal force, and
+  each segment's own force turns with it (``D = df/dtheta``); only the depth variation of the flow
+  (``du/dz``) and compression (left out of the iteration matrix) are missing from the Jacobian.
 * The linearised system couples every segment to all others through two cumulative integrals:
   ``W(s) = int_0^s e^{-i theta} dtheta`` (displacement, from the base) and ``H(s) = int_s^1 df``
   (force, from the tip). Its matrix is tridiagonal plus a rank-2 semiseparable part
