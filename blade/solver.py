@@ -15,7 +15,8 @@ import numpy as np
 from . import _kernel as K
 from .coefficients import resolve_coefficients, describe_models, CF_DEFAULT
 from .forcing import Forcing, sinusoid, linear_wave
-from .model import check_groups, dimensionless_groups, RHO_FRESHWATER, GRAVITY
+from .model import (check_groups, dimensionless_groups, second_moment_of_area, RHO_FRESHWATER,
+                    GRAVITY)
 from ._validate import require_positive
 
 SOLVER_VERSION = "1.1"
@@ -392,7 +393,9 @@ def solve_dimensional(length, width, thickness, youngs_modulus, density, period,
                                   velocity, second_moment=second_moment, section=section, rho=rho,
                                   g=g)
     res = solve(**groups.as_dict(), forcing=forcing, **kwargs)
-    EI = groups.Ca and rho * width * velocity**2 * length**3 / groups.Ca
+    I = second_moment if second_moment is not None else second_moment_of_area(width, thickness,
+                                                                               section)
+    EI = youngs_modulus * I
     res.scales = {"force": EI / length**2, "length": length, "velocity": velocity,
                   "period": period, "EI": EI, "power": EI / length**2 * velocity}
     res.summary["force_rms_N"] = res.summary["force_rms"] * res.scales["force"]
