@@ -49,8 +49,8 @@ TOO_COARSE = 6   # the predictor error says the time step does not resolve the m
 
 # indices into the per-step record array
 REC_FX, REC_FZ, REC_TIPX, REC_TIPZ, REC_FRIG, REC_POWER, REC_PRIG, REC_U0, \
-    REC_FDRAG, REC_FAM, REC_FFK, REC_FINERTIA, REC_FFRIC = range(13)
-NREC = 13
+    REC_FDRAG, REC_FAM, REC_FFK, REC_FINERTIA, REC_FFRIC, REC_DISS, REC_DRIG = range(15)
+NREC = 15
 
 #: floor of the relative speed in the drag Jacobian (units of U_w)
 JAC_FLOOR = 0.02
@@ -133,16 +133,35 @@ def _positions(theta, N, h, xr, xi, cth, sth):
 
 
 @njit(cache=True)
-def _forces(N, h, theta, cth, sth, xr, xi, vr, vi, accr, acci, t, tc, ts, nh, z0, dz, nz,
-            ucos, usin, wcos, wsin, ramp, dramp, cD, cF, cAM, cFK, mI, B, L,
-            fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di, nar, utr, zbed, kbed, Kb):
-    """External force density f (complex) per segment at the current iterate, plus the normal and
+def _evaluate(N, h, theta, a, hvr, hvi, har, hai, cth, sth, xr, xi, vr, vi, accr, acci,
+              t, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin, ramp, dramp,
+              cD, cF, cAM, cFK, mI, B, L,
+              fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di, nar, utr, zbed, kbed, Kb):
+    """Everything a state of the angles implies, in one pass from the base: positions (as
+    ``_positions``), velocities and accelerations (``v = a x + hv``, ``acc = a^2 x + ha`` with the
+    BDF history), and the external force density f (complex) per segment, plus the normal and
     tangential relative velocities, the hydrodynamic part (for the power) and ``D = df/dtheta``,
-    the change of the segment's own force when it rotates at a fixed position."""
+    the change of the segment's own force when it rotates at a fixed position.
+    Returns the tip position. (One pass instead of three: the step is memory-bound.)"""
+    a2 = a * a
+    xr_acc = 0.0
+    xi_acc = 0.0
     for k in range(N):
-        u, w, ut, wt = _flow(xi[k], tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin, ramp, dramp)
-        c = cth[k]
-        s = sth[k]
+        c = math.cos(theta[k])
+        s = math.sin(theta[k])
+        cth[k] = c
+        sth[k] = s
+        xk = xr_acc + 0.5 * h * s
+        zk = xi_acc + 0.5 * h * c
+        xr[k] = xk
+        xi[k] = zk
+        xr_acc += h * s
+        xi_acc += h * c
+        vr[k] = a * xk + hvr[k]
+        vi[k] = a * zk + hvi[k]
+        accr[k] = a2 * xk + har[k]
+        acci[k] = a2 * zk + hai[k]
+        u, w, ut, wt = _flow(zk, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin, ramp, dramp)
         urr = u - L * vr[k]
         uri = w - L * vi[k]
         n = urr * c - uri * s
@@ -180,6 +199,7 @@ def _forces(N, h, theta, cth, sth, xr, xi, vr, vi, accr, acci, t, tc, ts, nh, z0
         utr[k] = ut
         ufr[k] = u
         ufi[k] = w
+    return xr_acc, xi_acc
 
 
 @njit(cache=True)
@@ -300,14 +320,16 @@ def _harmonic_factors(t, nh, tc, ts):
 @njit(cache=True)
 def _rigid_reference(N, h, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin, ramp, dramp,
                      cD, cF, cAM, cFK):
-    """Base force and absorbed power of the same blade held rigid and upright (paper Eq. Fxrig)."""
+    """The same blade held rigid and upright (paper Eq. Fxrig): base force, power taken from the
+    flow, and drag dissipation (normal velocity u, tangential w)."""
     F = 0.0
     P = 0.0
+    D = 0.0
     if nz == 1:
         u, w, ut, wt = _flow(0.0, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin, ramp, dramp)
         fx = cD * abs(u) * u + (cAM + cFK) * ut
         fz = cF * abs(w) * w + cFK * wt
-        return fx, fx * u + fz * w
+        return fx, fx * u + fz * w, cD * abs(u) * u * u + cF * abs(w) * w * w
     for k in range(N):
         u, w, ut, wt = _flow((k + 0.5) * h, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin,
                              ramp, dramp)
@@ -315,20 +337,8 @@ def _rigid_reference(N, h, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin, ramp,
         fz = cF * abs(w) * w + cFK * wt
         F += h * fx
         P += h * (fx * u + fz * w)
-    return F, P
-
-
-
-@njit(cache=True)
-def _kinematics(N, a, xr, xi, hvr, hvi, har, hai, vr, vi, accr, acci):
-    """Velocity and acceleration at the new level from its positions and the BDF history:
-    v = a x + hv, acc = a^2 x + ha."""
-    a2 = a * a
-    for k in range(N):
-        vr[k] = a * xr[k] + hvr[k]
-        vi[k] = a * xi[k] + hvi[k]
-        accr[k] = a2 * xr[k] + har[k]
-        acci[k] = a2 * xi[k] + hai[k]
+        D += h * (cD * abs(u) * u * u + cF * abs(w) * w * w)
+    return F, P, D
 
 
 @njit(cache=True)
@@ -359,17 +369,25 @@ def _newton(N, h, ths, a, hvr, hvi, har, hai, t, tc, ts, nh, z0, dz, nz, ucos, u
     y1 = 0.0
     ih2 = 1.0 / (h * h)
     for it in range(max_newton):
-        _positions(ths, N, h, xr, xi, cth, sth)
-        _kinematics(N, a, xr, xi, hvr, hvi, har, hai, vr, vi, accr, acci)
-        _forces(N, h, ths, cth, sth, xr, xi, vr, vi, accr, acci, t, tc, ts, nh, z0, dz,
-                nz, ucos, usin, wcos, wsin, ramp, dramp, cD, cF, cAM, cFK, mI, B, L,
-                fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di, nar, utr, zbed, kbed, Kb)
-        Fx, Fz = _tip_cumulative(N, h, fr, fi, Gr, Gi)
-        for k in range(N):
+        _evaluate(N, h, ths, a, hvr, hvi, har, hai, cth, sth, xr, xi, vr, vi, accr, acci,
+                  t, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin, ramp, dramp,
+                  cD, cF, cAM, cFK, mI, B, L,
+                  fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di, nar, utr, zbed, kbed, Kb)
+        # G = int_s^1 f ds' from the tip (as _tip_cumulative), fused with the residual and the
+        # Jacobian diagonals in the same pass
+        Fx = 0.0
+        Fz = 0.0
+        for k in range(N - 1, -1, -1):
+            gr = Fx + 0.5 * h * fr[k]
+            gi = Fz + 0.5 * h * fi[k]
+            Gr[k] = gr
+            Gi[k] = gi
+            Fx += h * fr[k]
+            Fz += h * fi[k]
             c = cth[k]
             s = sth[k]
-            V = Gr[k] * c - Gi[k] * s
-            T[k] = Gr[k] * s + Gi[k] * c
+            V = gr * c - gi * s
+            T[k] = gr * s + gi * c
             tm = -ths[0] if k == 0 else ths[k - 1]
             tp = ths[N - 1] if k == N - 1 else ths[k + 1]
             R[k] = (tp - 2.0 * ths[k] + tm) * ih2 + V
@@ -406,8 +424,8 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
               Ca, B, KC, L, S, rho_ratio, CD, CM, CF,
               z0, dz, nz, ucos, usin, wcos, wsin, theta_init, still_water, zbed,
               rec, th_hist, xr_hist, xi_hist, ten_hist, cyc_metrics, work_cap,
-              predictor_limit):
-    """Time-march one blade from rest to a periodic state.
+              predictor_limit, warm_levels):
+    """Time-march one blade from rest (or from a given moving state) to a periodic state.
 
     Returns (status, cycles, step_of_failure, newton_iterations_total, max_newton_used,
     backward-Euler sub-steps taken).
@@ -415,6 +433,9 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
     last completed cycle; ``cyc_metrics`` (max_cycles x 4) the force RMS, tip excursion, absorbed
     power and largest predictor correction [rad] of every cycle. With ``predictor_limit > 0`` a
     cycle whose largest correction exceeds it ends the run with TOO_COARSE.
+    ``warm_levels`` (4 x N, or 0 x N for a start from rest at ``theta_init``) holds the angles of
+    the last four steps of a run on another grid, interpolated to this one: the march then
+    continues a moving blade with full BDF2 history at t = 0 (a whole number of periods).
     """
     nh = ucos.shape[1] - 1
     h = 1.0 / N
@@ -481,6 +502,32 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
     v1i = np.zeros(N)
     v0r = np.zeros(N)
     v0i = np.zeros(N)
+    warm = warm_levels.shape[0] == 4
+    age0 = 0
+    if warm:
+        # levels n-3 .. n: positions of each, BDF2 velocities at n-1 and n, predictor history
+        age0 = 3
+        for k in range(N):
+            theta[k] = warm_levels[3, k]
+            th_old[k] = warm_levels[2, k]
+            th_old2[k] = warm_levels[1, k]
+        xmr = np.empty((4, N))
+        xmi = np.empty((4, N))
+        for lev in range(4):
+            _positions(warm_levels[lev], N, h, xr, xi, cth, sth)
+            for k in range(N):
+                xmr[lev, k] = xr[k]
+                xmi[lev, k] = xi[k]
+        q = 0.5 / dt
+        for k in range(N):
+            x1r[k] = xmr[3, k]
+            x1i[k] = xmi[3, k]
+            x0r[k] = xmr[2, k]
+            x0i[k] = xmi[2, k]
+            v1r[k] = (3.0 * xmr[3, k] - 4.0 * xmr[2, k] + xmr[1, k]) * q
+            v1i[k] = (3.0 * xmi[3, k] - 4.0 * xmi[2, k] + xmi[1, k]) * q
+            v0r[k] = (3.0 * xmr[2, k] - 4.0 * xmr[1, k] + xmr[0, k]) * q
+            v0i[k] = (3.0 * xmi[2, k] - 4.0 * xmi[1, k] + xmi[0, k]) * q
     hvr = np.empty(N)
     hvi = np.empty(N)
     har = np.empty(N)
@@ -509,8 +556,8 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
             else:
                 ramp, dramp = _ramp(t, t_ramp)
             _harmonic_factors(t, nh, tc, ts)
-            first = step == 1
-            if first:
+            age = step + age0   # steps of history behind this one (sets the scheme)
+            if age == 1:
                 a = 1.0 / dt
                 _history_bdf1(N, a, x1r, x1i, v1r, v1i, hvr, hvi, har, hai)
                 for k in range(N):
@@ -523,7 +570,7 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                     hvi[k] = (-4.0 * x1i[k] + x0i[k]) * q
                     har[k] = a * hvr[k] + (-4.0 * v1r[k] + v0r[k]) * q
                     hai[k] = a * hvi[k] + (-4.0 * v1i[k] + v0i[k]) * q
-                if step == 2:
+                if age == 2:
                     for k in range(N):
                         ths[k] = 2.0 * theta[k] - th_old[k]
                 else:
@@ -538,11 +585,18 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
             total_newton += its
             if its > max_used:
                 max_used = its
-            if step > 3 and y1 > pred_max:
+            if age > 3 and y1 > pred_max:
                 pred_max = y1
             if code == 0:
-                # final positions of the converged angles (kept for the acceptance below)
-                tipr, tipi = _positions(ths, N, h, xr, xi, cth, sth)
+                # the state at the converged angles, kept if the blade stays above the bed. (The
+                # last iterate is not good enough for the diagnostics: the inertia terms carry
+                # 1/dt^2, so an angle error of newton_tol can move the force by a percent at fine
+                # steps.)
+                tipr, tipi = _evaluate(
+                    N, h, ths, a, hvr, hvi, har, hai, cth, sth, xr, xi, vr, vi, accr, acci,
+                    t, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin, ramp, dramp,
+                    cD, cF, cAM, cFK, mI, B, L,
+                    fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di, nar, utr, zbed, kbed, Kb)
                 for k in range(N):
                     if xi[k] < zbed - BED_TOLERANCE:
                         code = 3  # converged, but through the bed: the step is too long
@@ -603,20 +657,28 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                     if code == 3:
                         return THROUGH_BED, cycle, step, total_newton, max_used, substeps
                     return NEWTON_FAILED, cycle, step, total_newton, max_used, substeps
-                tipr, tipi = _positions(ths, N, h, xr, xi, cth, sth)
-            # accept the step: positions, velocities, accelerations and forces are recomputed at
-            # the accepted angles. (The last iterate is not good enough for the diagnostics: the
-            # inertia terms carry 1/dt^2, so an angle error of newton_tol can move the force by
-            # a percent at fine steps.)
+                # the state at the end of the last sub-step (its backward-Euler kinematics)
+                tipr, tipi = _evaluate(
+                    N, h, ths, a, hvr, hvi, har, hai, cth, sth, xr, xi, vr, vi, accr, acci,
+                    t, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin, ramp, dramp,
+                    cD, cF, cAM, cFK, mI, B, L,
+                    fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di, nar, utr, zbed, kbed, Kb)
+            # accept the step
             for k in range(N):
                 th_old2[k] = th_old[k]
                 th_old[k] = theta[k]
                 theta[k] = ths[k]
-            _kinematics(N, a, xr, xi, hvr, hvi, har, hai, vr, vi, accr, acci)
-            _forces(N, h, theta, cth, sth, xr, xi, vr, vi, accr, acci, t, tc, ts, nh, z0, dz, nz,
-                    ucos, usin, wcos, wsin, ramp, dramp, cD, cF, cAM, cFK, mI, B, L,
-                    fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di, nar, utr, zbed, kbed, Kb)
             Fx, Fz = _tip_cumulative(N, h, fr, fi, Gr, Gi)
+            if not (abs(Fx) < 1e300 and abs(tipr) < 1e300):
+                return DIVERGED, cycle, step, total_newton, max_used, substeps
+            # history shift, diagnostics and the stored cycle, in one pass
+            power = 0.0
+            diss = 0.0
+            fdrag = 0.0
+            fam = 0.0
+            ffk = 0.0
+            fin = 0.0
+            ffric = 0.0
             for k in range(N):
                 x0r[k] = x1r[k]
                 x0i[k] = x1i[k]
@@ -626,27 +688,24 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                 v0i[k] = v1i[k]
                 v1r[k] = vr[k]
                 v1i[k] = vi[k]
-            if not (abs(Fx) < 1e300 and abs(tipr) < 1e300):
-                return DIVERGED, cycle, step, total_newton, max_used, substeps
-            # diagnostics for this step
-            power = 0.0
-            fdrag = 0.0
-            fam = 0.0
-            ffk = 0.0
-            fin = 0.0
-            ffric = 0.0
-            for k in range(N):
                 power += h * (fhr[k] * ufr[k] + fhi[k] * ufi[k])
                 c = cth[k]
                 s = sth[k]
                 n = nur[k]
-                fdrag += h * cD * abs(n) * n * c
-                ftg = cF * abs(tur[k]) * tur[k]
-                ffric += h * ftg * s
+                tg = tur[k]
+                an = abs(n)
+                atg = abs(tg)
+                fdrag += h * cD * an * n * c
+                ffric += h * cF * atg * tg * s
+                diss += h * (cD * an * n * n + cF * atg * tg * tg)
                 fam += h * cAM * nar[k] * c
                 ffk += h * cFK * utr[k]
                 fin -= h * mI * accr[k]
-            Frig, Prig = _rigid_reference(N, h, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin,
+                th_hist[j, k] = theta[k]
+                xr_hist[j, k] = xr[k]
+                xi_hist[j, k] = xi[k]
+                ten_hist[j, k] = Gr[k] * s + Gi[k] * c
+            Frig, Prig, Drig = _rigid_reference(N, h, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin,
                                           ramp, dramp, cD, cF, cAM, cFK)
             u0, w0, ut0, wt0 = _flow(0.0, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin,
                                      ramp, dramp)
@@ -657,17 +716,14 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
             rec[j, REC_FRIG] = Frig
             rec[j, REC_POWER] = power
             rec[j, REC_PRIG] = Prig
+            rec[j, REC_DISS] = diss
+            rec[j, REC_DRIG] = Drig
             rec[j, REC_U0] = u0
             rec[j, REC_FDRAG] = fdrag
             rec[j, REC_FAM] = fam
             rec[j, REC_FFK] = ffk
             rec[j, REC_FINERTIA] = fin
             rec[j, REC_FFRIC] = ffric
-            for k in range(N):
-                th_hist[j, k] = theta[k]
-                xr_hist[j, k] = xr[k]
-                xi_hist[j, k] = xi[k]
-                ten_hist[j, k] = Gr[k] * sth[k] + Gi[k] * cth[k]
             sum_f2 += Fx * Fx
             pow_sum += power
             if tipr < tip_min:

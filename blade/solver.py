@@ -36,6 +36,16 @@ MAX_REFINEMENTS = 3
 #: and 0.07 rad at 960 (0.3 %).
 PREDICTOR_LIMIT = 0.1
 MAX_STEPS_PER_PERIOD = 1920
+#: coarse-to-fine start: a run with n >= WARM_START_MIN_N marches the start-up transient on
+#: grids n/4, n/16, ... (none coarser than WARM_START_COARSEST) and starts each finer grid from
+#: the interpolated moving state of the coarser one, so the fine grid only has to settle the
+#: discretisation difference (2-3 periods instead of ~10). A coarse stage stops at
+#: WARM_STAGE_TOL_FACTOR x tol. Any stage that does not end cleanly drops the warm start and
+#: the run starts from rest on the fine grid, as without it. See docs/performance.md.
+WARM_START_MIN_N = 128
+WARM_START_COARSEST = 32
+WARM_START_FACTOR = 4
+WARM_STAGE_TOL_FACTOR = 3.0
 
 SUMMARY_KEYS = ("force_rms", "force_max", "rigid_force_rms", "rigid_force_max", "le_rms", "le_max",
                 "le_dissipation", "tip_excursion", "cycles", "converged", "seconds")
@@ -113,6 +123,11 @@ class BladeResult:
                            "power taken from the flow by the blade / (EI U_w / l^2)"),
                 "power_rigid": v(("time",), rec[:, R.REC_PRIG], "1",
                                  "power taken from the flow by the rigid upright blade"),
+                "dissipation": v(("time",), rec[:, R.REC_DISS], "1",
+                                 "drag dissipation int C_D|u_n|^3/2 + C_F|u_t|^3/2 ds "
+                                 "/ (EI U_w / l^2)"),
+                "dissipation_rigid": v(("time",), rec[:, R.REC_DRIG], "1",
+                                       "drag dissipation of the rigid upright blade"),
                 "u_base": v(("time",), rec[:, R.REC_U0], "1", "horizontal velocity at the base / U_w"),
             },
             coords={
@@ -147,7 +162,7 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
           n=DEFAULT_N, steps_per_period=DEFAULT_STEPS, forcing=None, tol=DEFAULT_TOL,
           max_cycles=DEFAULT_MAX_CYCLES, ramp_cycles=1, newton_tol=DEFAULT_NEWTON_TOL,
           max_newton=DEFAULT_MAX_NEWTON, theta0=None, still_water=False, adapt=True,
-          max_seconds=None, bed_gap=0.0, accuracy_control=True) -> BladeResult:
+          max_seconds=None, bed_gap=0.0, accuracy_control=True, warm_start=True) -> BladeResult:
     """Solve the Luhar & Nepf (2016) dynamic blade model to a periodic steady state.
 
     Parameters
@@ -201,6 +216,12 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
     bed_gap : float
         Height of the blade base above the bed, over blade length (default 0: the blade grows
         from the bed). The bed is a stiff penalty surface; a blade pushed over lies on it.
+    warm_start : bool
+        For ``n >= 128`` (and no ``theta0``), march the start-up transient on coarser grids
+        (n/4, n/16, ...; none below 32 segments) and start the fine grid from their interpolated
+        moving state. The periodic state is the same (to ``tol``); only the time to reach it
+        falls. The summary reports the stages (``warm_start``, e.g. ``"32x9,128x3"`` = grid x
+        periods) and ``coarse_cycles``; ``cycles`` counts the fine grid only.
 
     Returns
     -------
@@ -234,12 +255,24 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
     accuracy_fallback = False
     control = accuracy_control and not still_water
     t_start = time.perf_counter()
+    physics = (Ca, B, KC, L, S, rho_ratio, cd, cm, cf, forcing)
+    warm, stages = None, []
+    if warm_start and theta0 is None and not still_water and n >= WARM_START_MIN_N:
+        warm, stages = _coarse_start(n, steps, int(max_cycles), float(ramp_cycles), tol,
+                                     newton_tol, int(max_newton), physics, max_seconds, t_start,
+                                     bed_gap)
     while True:
         limit = PREDICTOR_LIMIT if (control and steps < MAX_STEPS_PER_PERIOD) else 0.0
-        out = _run(n, steps, int(max_cycles), float(ramp_cycles), tol, newton_tol, int(max_newton),
-                   Ca, B, KC, L, S, rho_ratio, cd, cm, cf, forcing, th0, still_water,
-                   max_seconds, t_start, bed_gap, limit)
+        out = _run(n, steps, int(max_cycles), 0.0 if warm is not None else float(ramp_cycles),
+                   tol, newton_tol, int(max_newton), *physics,
+                   warm[3] if warm is not None else th0, still_water, max_seconds, t_start,
+                   bed_gap, limit, warm)
         status, cycles, fail_step = out[0], out[1], out[2]
+        if warm is not None and status != K.OK:
+            # the warm start is only a shortcut to the same periodic state: anything unusual
+            # (a fast event for the accuracy control, a failure, the cycle cap) reruns from rest
+            warm, stages = None, stages + [(n, -1)]
+            continue
         if status == K.TOO_COARSE:
             # the indicator scales about like dt at such events: jump straight to enough steps
             err = float(out[10][max(cycles - 1, 0), 3])
@@ -273,6 +306,9 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
             "hint: try more steps per period (steps_per_period) or a finer grid (n)",
             time=t_fail, cycle=cycles + 1, params=params)
     res = _result(out, params, forcing, n, steps, refinements, seconds, status, still_water)
+    res.summary["warm_start"] = ",".join(f"{m}x{c}" if c >= 0 else f"{m}x(dropped)"
+                                         for m, c in stages)
+    res.summary["coarse_cycles"] = int(sum(c for m, c in stages if m != n and c > 0))
     res.summary["accuracy_refinements"] = accuracy_refinements
     res.summary["accuracy_fallback"] = accuracy_fallback
     if accuracy_fallback or (control and res.summary["predictor_error"] > PREDICTOR_LIMIT):
@@ -284,9 +320,60 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
     return res
 
 
+def _stage_grids(n):
+    """Coarse grids of the warm start, coarsest first (n itself excluded)."""
+    grids = []
+    m = n // WARM_START_FACTOR
+    while m >= WARM_START_COARSEST:
+        grids.append(m)
+        m //= WARM_START_FACTOR
+    return grids[::-1]
+
+
+def regrid_angles(theta, n_new):
+    """Angles at the segment midpoints of an ``n_new`` grid from those of another grid.
+
+    A cubic spline through the clamped base (theta = 0 at s = 0), the midpoints and the free
+    tip, with theta_s = 0 there (no moment); the tip value comes from the parabola with zero
+    slope at s = 1 through the last two midpoints. A linear interpolant would put curvature
+    spikes (bending-moment jumps) at the old nodes. Works on the last axis.
+    """
+    from scipy.interpolate import CubicSpline
+
+    theta = np.asarray(theta, dtype=float)
+    n_old = theta.shape[-1]
+    h = 1.0 / n_old
+    curv = (theta[..., -2] - theta[..., -1]) / (2.0 * h * h)
+    tip = theta[..., -1] - 0.25 * curv * h * h
+    s_old = np.concatenate([[0.0], (np.arange(n_old) + 0.5) * h, [1.0]])
+    vals = np.concatenate([np.zeros(theta.shape[:-1] + (1,)), theta, tip[..., None]], axis=-1)
+    spline = CubicSpline(s_old, vals, axis=-1,
+                         bc_type=("not-a-knot", (1, np.zeros(theta.shape[:-1]))))
+    return spline((np.arange(n_new) + 0.5) / n_new)
+
+
+def _coarse_start(n, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton, physics,
+                  max_seconds, t_start, bed_gap):
+    """March the start-up on the coarse grids; return the last four angle levels interpolated
+    to ``n`` (or None if a stage did not end cleanly) and the stages as (grid, periods)."""
+    grids = _stage_grids(n)
+    levels = None
+    stages = []
+    for m, finer in zip(grids, grids[1:] + [n]):
+        th0 = np.zeros(m) if levels is None else levels[3]
+        out = _run(m, steps, max_cycles, ramp_cycles if levels is None else 0.0,
+                   tol * WARM_STAGE_TOL_FACTOR, newton_tol, max_newton, *physics, th0, False,
+                   max_seconds, t_start, bed_gap, 0.0, levels)
+        if out[0] != K.OK:
+            return None, stages + [(m, -1)]
+        stages.append((m, int(out[1])))
+        levels = regrid_angles(out[6][-4:], finer)
+    return levels, stages
+
+
 def _run(n, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton, Ca, B, KC, L, S,
          rho_ratio, cd, cm, cf, forcing, th0, still_water, max_seconds, t_start, bed_gap,
-         predictor_limit=0.0):
+         predictor_limit=0.0, warm_levels=None):
     rec = np.zeros((steps, K.NREC))
     th = np.zeros((steps, n))
     xr = np.zeros((steps, n))
@@ -306,7 +393,8 @@ def _run(n, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton, Ca, B, 
         Ca, B, KC, L, S, rho_ratio, cd, cm, cf,
         float(z[0]), dz, int(z.size), forcing.u_cos, forcing.u_sin, forcing.w_cos, forcing.w_sin,
         th0, bool(still_water), -float(bed_gap), rec, th, xr, xi, ten, cyc, cap,
-        float(predictor_limit))
+        float(predictor_limit),
+        np.zeros((0, n)) if warm_levels is None else np.ascontiguousarray(warm_levels))
     return (status, cycles, fail_step, newton_total, newton_max, rec, th, xr, xi, ten, cyc,
             substeps)
 
@@ -330,6 +418,8 @@ def _result(out, params, forcing, n, steps, refinements, seconds, status, still_
     rmax = float(np.max(np.abs(Fr)))
     P = float(np.mean(rec[:, K.REC_POWER]))
     Pr = float(np.mean(rec[:, K.REC_PRIG]))
+    Dv = float(np.mean(rec[:, K.REC_DISS]))
+    Dr = float(np.mean(rec[:, K.REC_DRIG]))
     tip = rec[:, K.REC_TIPX]
     L = params["L"]
     tiny = 1e-300
@@ -346,6 +436,12 @@ def _result(out, params, forcing, n, steps, refinements, seconds, status, still_
         "le_rms": ratio(rms, rrms),
         "le_max": ratio(fmax, rmax),
         "le_dissipation": ratio(P, Pr),
+        # the same from the drag dissipation alone (C_D|u_n|^3 + C_F|u_t|^3, always >= 0): the
+        # Morison inertia terms do not conserve energy on a moving blade, so the two differ where
+        # the blade moves out of phase with the flow (about 1 % in the laboratory cases)
+        "le_drag_dissipation": ratio(Dv, Dr),
+        "dissipation": Dv,
+        "rigid_dissipation": Dr,
         "power": P,
         "rigid_power": Pr,
         "tip_excursion": float(L * (tip.max() - tip.min()) / 2.0),
@@ -361,7 +457,7 @@ def _result(out, params, forcing, n, steps, refinements, seconds, status, still_
         "predictor_error": float(cyc[max(min(cycles, cyc.shape[0]) - 1, 0), 3]),
     }
     if still_water:
-        for k in ("le_rms", "le_max", "le_dissipation"):
+        for k in ("le_rms", "le_max", "le_dissipation", "le_drag_dissipation"):
             summary[k] = float("nan")  # no flow, no rigid reference: documented, not silent
     ncyc = int(min(cycles, cyc.shape[0]))
     time_ = (np.arange(steps) + 1) * 2 * np.pi / steps + 2 * np.pi * (max(cycles, 1) - 1)
