@@ -3,7 +3,8 @@
 Case: Ca = 36, B = 0.15, KC = 20.6, L = 3.03, S = 0.02, rho_ratio = 0.95 (Luhar & Nepf 2016,
 Table 1), sinusoidal forcing, from rest to the periodic state (default tol = 1e-4), at N = 512
 segments and 120 steps per period (the paper's resolution; target <= 30 ms) and at the default
-N = 128.
+N = 128; each with the default coarse-to-fine warm start and with ``warm_start=False`` (the
+whole transient on the fine grid), whose ratio and agreement are printed.
 
 What is measured
 ----------------
@@ -77,24 +78,35 @@ def compile_time(n, cold):
 
 
 # --------------------------------------------------------------------------- run time
-def run_times(n, steps, runs):
+def _segment_steps(s):
+    """Segment-steps a run paid: every warm-start stage (grid x periods) plus the fine grid."""
+    total = 0
+    for stage in filter(None, s["warm_start"].split(",")):
+        m, c = stage.split("x")
+        if c.isdigit():
+            total += int(m) * int(c)
+    return (total + s["n"] * s["cycles"]) * s["steps_per_period"]
+
+
+def run_times(n, steps, runs, warm_start=True):
     from blade.solver import solve
-    solve(**CASE, n=n, steps_per_period=steps)  # warm-up (compile / cache load)
+    kw = dict(n=n, steps_per_period=steps, warm_start=warm_start)
+    solve(**CASE, **kw)  # warm-up (compile / cache load)
     inner, outer, last = [], [], None
     for _ in range(runs):
         t0 = time.perf_counter()
-        r = solve(**CASE, n=n, steps_per_period=steps)
+        r = solve(**CASE, **kw)
         outer.append(time.perf_counter() - t0)
         inner.append(r.summary["seconds"])
         last = r
     s = last.summary
-    iters = s["newton_iterations_mean"] * s["cycles"] * s["steps_per_period"]
-    return dict(n=n, steps=s["steps_per_period"], runs=runs,
+    return dict(n=n, steps=s["steps_per_period"], runs=runs, warm_start=warm_start,
+                stages=s["warm_start"] or "-",
                 median_ms=1e3 * statistics.median(inner), min_ms=1e3 * min(inner),
                 max_ms=1e3 * max(inner), wall_median_ms=1e3 * statistics.median(outer),
                 cycles=s["cycles"], converged=s["converged"], refinements=s["refinements"],
                 newton_mean=s["newton_iterations_mean"], newton_max=s["newton_iterations_max"],
-                ns_per_segment_iteration=1e9 * statistics.median(inner) / (iters * n),
+                ns_per_segment_step=1e9 * statistics.median(inner) / _segment_steps(s),
                 le_rms=s["le_rms"], le_dissipation=s["le_dissipation"],
                 tip_excursion=s["tip_excursion"])
 
@@ -147,22 +159,22 @@ def bench(which, reps, N, theta, ucos, usin, wcos, wsin, cD, cF, cAM, cFK, mI, L
     B = 0.15
     zbed = 0.0
     kbed = 100.0
+    hvr = np.zeros(N)
+    hvi = np.zeros(N)
+    har = np.zeros(N)
+    hai = np.zeros(N)
     K._positions(theta, N, h, xr, xi, cth, sth)
     for k in range(N):
-        vr[k] = 0.1 * xr[k]
-        vi[k] = 0.1 * xi[k]
-    K._forces(FORCES_ARGS)
+        hvr[k] = -a * xr[k] + 0.1 * xr[k]
+        hvi[k] = -a * xi[k] + 0.1 * xi[k]
+    K._evaluate(EVALUATE_ARGS)
     K._tip_cumulative(N, h, fr, fi, Gr, Gi)
     acc = 0.0
     for _ in range(reps):
         if which == 0:
-            acc += K._positions(theta, N, h, xr, xi, cth, sth)[0]
+            acc += K._evaluate(EVALUATE_ARGS)[0]
         elif which == 1:
-            K._forces(FORCES_ARGS)
-            acc += fr[0]
-        elif which == 2:
             acc += K._tip_cumulative(N, h, fr, fi, Gr, Gi)[0]
-        elif which == 3:
             for k in range(N):
                 c = cth[k]
                 s = sth[k]
@@ -198,15 +210,17 @@ def breakdown(n=512, reps=2000):
     known = set(re.findall(r"^    (\w+) = ", _BENCH_SRC, re.M)) | {
         "N", "h", "theta", "ucos", "usin", "wcos", "wsin", "cD", "cF", "cAM", "cFK", "mI", "L",
         "cth", "sth", "xr", "xi", "vr", "vi", "accr", "acci", "fr", "fi", "nur", "tur", "fhr",
-        "fhi", "ufr", "ufi", "Gr", "Gi", "Dr", "Di", "nar", "utr", "A", "Bt", "T", "R", "Kb"}
+        "fhi", "ufr", "ufi", "Gr", "Gi", "Dr", "Di", "nar", "utr", "A", "Bt", "T", "R", "Kb",
+        "hvr", "hvi", "har", "hai", "a"}
     args = {}
-    for fn in ("_forces", "_sweep"):
+    for fn in ("_evaluate", "_sweep"):
         names = list(inspect.signature(getattr(K, fn).py_func).parameters)
         unknown = [x for x in names if x not in known]
         if unknown:
             raise RuntimeError(f"K.{fn} has arguments this benchmark does not know: {unknown}")
         args[fn] = ", ".join(names)
-    src = _BENCH_SRC.replace("FORCES_ARGS", args["_forces"]).replace("SWEEP_ARGS", args["_sweep"])
+    src = (_BENCH_SRC.replace("EVALUATE_ARGS", args["_evaluate"])
+           .replace("SWEEP_ARGS", args["_sweep"]))
     ns = {"np": np, "K": K}
     exec(src, ns)
     bench = njit(ns["bench"])
@@ -219,8 +233,8 @@ def breakdown(n=512, reps=2000):
     coef = (0.5 * cd * Ca, 0.5 * cf * Ca, 0.5 * math.pi ** 2 * cm * Ca / KC,
             2 * math.pi * Ca * S / KC, 2 * math.pi * Ca * S / KC * CASE["rho_ratio"] * L, L,
             1.5 / (2 * math.pi / 120))
-    names = ["positions (cos/sin, cumulative sum)", "forces (flow, drag, Jacobian)",
-             "tip cumulative integral", "residual + Jacobian diagonals", "O(N) sweep (2 passes)"]
+    names = ["evaluate: positions, kinematics, forces", "tip integral, residual, Jacobian diag.",
+             "O(N) sweep (2 passes)"]
     out = []
     for w, name in enumerate(names):
         bench(w, 2, n, theta, f.u_cos, f.u_sin, f.w_cos, f.w_sin, *coef)  # compile
@@ -265,19 +279,26 @@ def main(argv=None):
 
     print(f"\nRun time after compilation (median of {runs} runs, one core, to periodic state "
           "at tol=1e-4):")
-    hdr = (f"{'N':>5}{'steps/T':>8}{'median ms':>11}{'min ms':>9}{'max ms':>9}{'wall ms':>9}"
-           f"{'cycles':>7}{'Newton/step':>12}{'max':>5}{'ns/(seg*it)':>12}{'target':>8}"
-           f"{'le_rms':>9}{'le_diss':>9}{'tip_exc':>9}")
+    hdr = (f"{'N':>5}{'start':>6}{'stages (grid x T)':>19}{'median ms':>10}{'min ms':>8}"
+           f"{'max ms':>8}{'wall ms':>8}{'fine T':>7}{'Newton/step':>12}{'ns/(seg*step)':>14}"
+           f"{'target':>7}{'le_rms':>9}{'le_diss':>9}{'tip_exc':>9}")
     print(hdr)
     res["runs"] = []
-    for n in (512, 128):
-        d = run_times(n, 120, runs)
+    for n, warm in ((512, True), (512, False), (128, True), (128, False)):
+        d = run_times(n, 120, runs, warm)
         res["runs"].append(d)
-        tgt = f"{'yes' if d['median_ms'] <= TARGET_MS else 'NO'}" if n == 512 else "-"
-        print(f"{d['n']:>5}{d['steps']:>8}{d['median_ms']:>11.1f}{d['min_ms']:>9.1f}"
-              f"{d['max_ms']:>9.1f}{d['wall_median_ms']:>9.1f}{d['cycles']:>7}"
-              f"{d['newton_mean']:>12.3f}{d['newton_max']:>5}{d['ns_per_segment_iteration']:>12.1f}"
-              f"{tgt:>8}{d['le_rms']:>9.4f}{d['le_dissipation']:>9.4f}{d['tip_excursion']:>9.4f}")
+        tgt = f"{'yes' if d['median_ms'] <= TARGET_MS else 'NO'}" if n == 512 and warm else "-"
+        print(f"{d['n']:>5}{'warm' if warm else 'rest':>6}{d['stages']:>19}{d['median_ms']:>10.1f}"
+              f"{d['min_ms']:>8.1f}{d['max_ms']:>8.1f}{d['wall_median_ms']:>8.1f}{d['cycles']:>7}"
+              f"{d['newton_mean']:>12.3f}{d['ns_per_segment_step']:>14.1f}"
+              f"{tgt:>7}{d['le_rms']:>9.4f}{d['le_dissipation']:>9.4f}{d['tip_excursion']:>9.4f}")
+    by = {(d["n"], d["warm_start"]): d for d in res["runs"]}
+    for n in (512, 128):
+        w, c = by[(n, True)], by[(n, False)]
+        diff = max(abs(w[k] / c[k] - 1) for k in ("le_rms", "le_dissipation", "tip_excursion"))
+        print(f"N={n}: warm start / start from rest = {w['median_ms'] / c['median_ms']:.2f} in time;"
+              f" largest relative difference in le_rms, le_diss, tip_exc {diff:.1e} "
+              "(periodic-state tolerance 1e-4)")
     print(f"(target: <= {TARGET_MS:.0f} ms at N=512 after compilation; 'wall' includes building "
           "the result object)")
 
@@ -292,8 +313,8 @@ def main(argv=None):
             print("\nPer Newton iteration, N=512, isolated kernels (ns per segment):")
             for name, v in bd:
                 print(f"  {name:<40}{v:>7.1f}  ({100 * v / tot:4.1f} %)")
-            print(f"  {'sum':<40}{tot:>7.1f}   (the full solve above also pays the per-step "
-                  "predictor, BDF history and diagnostics)")
+            print(f"  {'sum':<40}{tot:>7.1f}   (a step pays one Newton iteration plus the "
+                  "evaluation at the accepted state, the BDF history and the diagnostics)")
     if args.json:
         Path(args.json).write_text(json.dumps(res, indent=1, default=float))
 
