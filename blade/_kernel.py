@@ -52,6 +52,13 @@ REC_FX, REC_FZ, REC_TIPX, REC_TIPZ, REC_FRIG, REC_POWER, REC_PRIG, REC_U0, \
     REC_FDRAG, REC_FAM, REC_FFK, REC_FINERTIA, REC_FFRIC, REC_DISS, REC_DRIG = range(15)
 NREC = 15
 
+# columns of the per-cycle metrics
+CYC_RMS, CYC_EXC, CYC_POWER, CYC_PRED, CYC_FMAX, CYC_TIPMIN, CYC_TIPMAX, CYC_DISS, \
+    CYC_PERIOD = range(9)
+NCYC = 9
+#: longest subharmonic response recognised as periodic (in wave periods)
+MAX_PERIOD_MULTIPLE = 3
+
 #: floor of the relative speed in the drag Jacobian (units of U_w)
 JAC_FLOOR = 0.02
 #: largest angle change [rad] one Newton iteration may take (a trust region)
@@ -430,8 +437,10 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
     Returns (status, cycles, step_of_failure, newton_iterations_total, max_newton_used,
     backward-Euler sub-steps taken).
     ``rec`` (steps x NREC), ``th_hist``/``xr_hist``/``xi_hist``/``ten_hist`` (steps x N) hold the
-    last completed cycle; ``cyc_metrics`` (max_cycles x 4) the force RMS, tip excursion, absorbed
-    power and largest predictor correction [rad] of every cycle. With ``predictor_limit > 0`` a
+    last completed cycle; ``cyc_metrics`` (max_cycles x NCYC) the force RMS, tip excursion,
+    absorbed power, largest predictor correction [rad], largest |Fx|, tip x range, drag
+    dissipation of every cycle, and in the last one the period of the state found (in wave
+    periods: 1, or 2..MAX_PERIOD_MULTIPLE for a subharmonic response that repeats every k waves). With ``predictor_limit > 0`` a
     cycle whose largest correction exceeds it ends the run with TOO_COARSE.
     ``warm_levels`` (4 x N, or 0 x N for a start from rest at ``theta_init``) holds the angles of
     the last four steps of a run on another grid, interpolated to this one: the march then
@@ -544,6 +553,8 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
         tip_min = 1e300
         tip_max = -1e300
         pow_sum = 0.0
+        diss_sum = 0.0
+        fmax = 0.0
         for j in range(steps):
             step += 1
             # wall-time guard, counted in Newton passes (each costs ~N segment updates), which
@@ -726,6 +737,9 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
             rec[j, REC_FFRIC] = ffric
             sum_f2 += Fx * Fx
             pow_sum += power
+            diss_sum += diss
+            if abs(Fx) > fmax:
+                fmax = abs(Fx)
             if tipr < tip_min:
                 tip_min = tipr
             if tipr > tip_max:
@@ -733,10 +747,15 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
         rms = math.sqrt(sum_f2 / steps)
         exc = tip_max - tip_min
         pw = pow_sum / steps
-        cyc_metrics[cycle, 0] = rms
-        cyc_metrics[cycle, 1] = exc
-        cyc_metrics[cycle, 2] = pw
-        cyc_metrics[cycle, 3] = pred_max
+        cyc_metrics[cycle, CYC_RMS] = rms
+        cyc_metrics[cycle, CYC_EXC] = exc
+        cyc_metrics[cycle, CYC_POWER] = pw
+        cyc_metrics[cycle, CYC_PRED] = pred_max
+        cyc_metrics[cycle, CYC_FMAX] = fmax
+        cyc_metrics[cycle, CYC_TIPMIN] = tip_min
+        cyc_metrics[cycle, CYC_TIPMAX] = tip_max
+        cyc_metrics[cycle, CYC_DISS] = diss_sum / steps
+        cyc_metrics[cycle, CYC_PERIOD] = 1.0
         # accuracy control: the first Newton correction is the predictor's error; a fast event
         # the step cannot resolve (a blade flipping over) shows as a correction of order 0.1 rad
         if predictor_limit > 0.0 and pred_max > predictor_limit and not still_water:
@@ -749,6 +768,26 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                 d2 = True
             if d1 and d2:
                 return OK, cycle + 1, step, total_newton, max_used, substeps
+            # a subharmonic response (the blade repeats every k waves, e.g. a flip every other
+            # wave) never passes the test above: compare each of the last k cycles with the one
+            # k waves earlier. (A decaying alternation would pass too, late; its k-cycle average
+            # is then as close to the period-1 state as the tolerance.)
+            for k in range(2, MAX_PERIOD_MULTIPLE + 1):
+                if cycle < ramp_cycles + 2 * k or still_water:
+                    continue
+                same = True
+                for i in range(k):
+                    r1 = cyc_metrics[cycle - i, CYC_RMS]
+                    r0 = cyc_metrics[cycle - i - k, CYC_RMS]
+                    e1 = cyc_metrics[cycle - i, CYC_EXC]
+                    e0 = cyc_metrics[cycle - i - k, CYC_EXC]
+                    if (abs(r1 - r0) > tol * max(abs(r1), 1e-12)
+                            or abs(e1 - e0) > tol * max(abs(e1), 1e-6 / L)):
+                        same = False
+                        break
+                if same:
+                    cyc_metrics[cycle, CYC_PERIOD] = k
+                    return OK, cycle + 1, step, total_newton, max_used, substeps
         prev_rms = rms
         prev_exc = exc
     return CYCLE_CAP, max_cycles, step, total_newton, max_used, substeps

@@ -46,6 +46,8 @@ WARM_START_MIN_N = 128
 WARM_START_COARSEST = 32
 WARM_START_FACTOR = 4
 WARM_STAGE_TOL_FACTOR = 3.0
+#: a coarse stage that has not settled by then signals a hard case: start from rest instead
+WARM_STAGE_MAX_CYCLES = 30
 
 SUMMARY_KEYS = ("force_rms", "force_max", "rigid_force_rms", "rigid_force_max", "le_rms", "le_max",
                 "le_dissipation", "tip_excursion", "cycles", "converged", "seconds")
@@ -192,7 +194,10 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
         The flow; default a uniform sinusoid ``u = cos(t)``.
     tol : float
         Periodic-state tolerance: stop when the cycle-to-cycle relative change of the force RMS
-        and of the tip excursion are both below it.
+        and of the tip excursion are both below it. A subharmonic response that repeats every
+        2 or 3 waves (each of the last k cycles within ``tol`` of the one k waves earlier) is
+        periodic too: the summary then reports ``period_multiple = k`` and its figures cover the
+        k waves; the stored time series (``to_dataset``) is the last wave.
     max_cycles : int
         Cycle cap; a run that reaches it returns with ``converged = False`` and a warning.
     ramp_cycles : float
@@ -361,7 +366,8 @@ def _coarse_start(n, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton
     stages = []
     for m, finer in zip(grids, grids[1:] + [n]):
         th0 = np.zeros(m) if levels is None else levels[3]
-        out = _run(m, steps, max_cycles, ramp_cycles if levels is None else 0.0,
+        out = _run(m, steps, min(max_cycles, WARM_STAGE_MAX_CYCLES),
+                   ramp_cycles if levels is None else 0.0,
                    tol * WARM_STAGE_TOL_FACTOR, newton_tol, max_newton, *physics, th0, False,
                    max_seconds, t_start, bed_gap, 0.0, levels)
         if out[0] != K.OK:
@@ -379,7 +385,7 @@ def _run(n, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton, Ca, B, 
     xr = np.zeros((steps, n))
     xi = np.zeros((steps, n))
     ten = np.zeros((steps, n))
-    cyc = np.zeros((max_cycles, 4))
+    cyc = np.zeros((max_cycles, K.NCYC))
     z = forcing.z
     dz = float(z[1] - z[0]) if z.size > 1 else 1.0
     cap = 0
@@ -421,8 +427,20 @@ def _result(out, params, forcing, n, steps, refinements, seconds, status, still_
     Dv = float(np.mean(rec[:, K.REC_DISS]))
     Dr = float(np.mean(rec[:, K.REC_DRIG]))
     tip = rec[:, K.REC_TIPX]
+    tip_range = float(tip.max() - tip.min())
     L = params["L"]
     tiny = 1e-300
+    ncyc = int(min(cycles, cyc.shape[0]))
+    period = int(cyc[ncyc - 1, K.CYC_PERIOD]) if (converged and ncyc) else 1
+    if period > 1:
+        # a response that repeats every `period` waves: the figures cover all of them (the
+        # stored time series is the last wave only; the rigid reference repeats every wave)
+        last = cyc[ncyc - period:ncyc]
+        rms = float(np.sqrt(np.mean(last[:, K.CYC_RMS] ** 2)))
+        fmax = float(np.max(last[:, K.CYC_FMAX]))
+        P = float(np.mean(last[:, K.CYC_POWER]))
+        Dv = float(np.mean(last[:, K.CYC_DISS]))
+        tip_range = float(np.max(last[:, K.CYC_TIPMAX]) - np.min(last[:, K.CYC_TIPMIN]))
 
     def ratio(a, b):
         return a / b if abs(b) > tiny else float("nan")
@@ -444,9 +462,10 @@ def _result(out, params, forcing, n, steps, refinements, seconds, status, still_
         "rigid_dissipation": Dr,
         "power": P,
         "rigid_power": Pr,
-        "tip_excursion": float(L * (tip.max() - tip.min()) / 2.0),
+        "tip_excursion": float(L * tip_range / 2.0),
         "cycles": int(cycles),
         "converged": bool(converged),
+        "period_multiple": period,
         "seconds": float(seconds),
         "steps_per_period": int(steps),
         "n": int(n),
@@ -459,7 +478,6 @@ def _result(out, params, forcing, n, steps, refinements, seconds, status, still_
     if still_water:
         for k in ("le_rms", "le_max", "le_dissipation", "le_drag_dissipation"):
             summary[k] = float("nan")  # no flow, no rigid reference: documented, not silent
-    ncyc = int(min(cycles, cyc.shape[0]))
     time_ = (np.arange(steps) + 1) * 2 * np.pi / steps + 2 * np.pi * (max(cycles, 1) - 1)
     s = (np.arange(n) + 0.5) / n
     return BladeResult(params=params, summary=summary, time=time_, s=s, records=rec, theta=th,

@@ -87,3 +87,32 @@ def test_failing_regime_is_reported_not_nan():
         for k in SUMMARY_FINITE:
             assert math.isfinite(r.summary[k]), f"summary[{k!r}] = {r.summary[k]}"
     assert time.perf_counter() - t0 < 60.0
+
+
+SUBHARMONIC = {
+    # stability-map points that repeat every 2 and every 3 waves (they hit the cycle cap before
+    # the solver recognised subharmonic states)
+    "f0128 (period 2)": (dict(Ca=93.1093, B=2.18913, KC=37.739, L=1.4762, S=0.0176591,
+                              rho_ratio=1.34057), 2),
+    "f0105 (period 3)": (dict(Ca=5281.96, B=2.47454, KC=666.116, L=3.12799, S=0.0184384,
+                              rho_ratio=1.08133), 3),
+}
+
+
+@pytest.mark.parametrize("name", list(SUBHARMONIC))
+def test_subharmonic_response_is_periodic(name):
+    """A blade that repeats every k waves converges with period_multiple = k, and its figures
+    (over the k waves) agree with a run at twice the resolution within 1 %. A wrong period
+    (k-cycle average of a state that is not k-periodic) would not survive the doubling."""
+    groups, k = SUBHARMONIC[name]
+    a = solve(**groups, n=64).summary
+    b = solve(**groups, n=128, steps_per_period=240).summary
+    for s in (a, b):
+        assert s["converged"] and s["period_multiple"] == k
+        assert s["cycles"] < 40
+    for key in ("le_dissipation", "le_rms", "tip_excursion"):
+        assert a[key] == pytest.approx(b[key], rel=0.01), key
+    # the last wave alone is not the answer: the k waves differ from each other
+    r = solve(**groups, n=64)
+    last = r.cycle_metrics[-k:, 0]
+    assert (last.max() - last.min()) / last.max() > 1e-3
