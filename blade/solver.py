@@ -19,7 +19,7 @@ from .model import (check_groups, dimensionless_groups, second_moment_of_area, R
                     GRAVITY)
 from ._validate import require_positive
 
-SOLVER_VERSION = "1.1"
+SOLVER_VERSION = "1.2"   # 1.2: warm start, subharmonic periodic states
 
 #: defaults for a single solve; chosen from the error-vs-run-time study (docs/performance.md)
 DEFAULT_N = 128
