@@ -96,8 +96,8 @@ def fit_time_model(df):
     import numpy as np
     from scipy.optimize import least_squares
     ok = df[(df.failed == "") & (df.seconds > 0)]
-    st = (ok.steps_used * ok.cycles).to_numpy(float)
-    W = ok.n.to_numpy(float) * st * (ok.newton.to_numpy(float) + 1.0)
+    st = (ok.steps_used * ok.all_cycles).to_numpy(float)
+    W = (ok.steps_used * ok.seg_cycles).to_numpy(float) * (ok.newton.to_numpy(float) + 1.0)
     t = ok.seconds.to_numpy(float)
 
     def res(x):
@@ -109,8 +109,19 @@ def fit_time_model(df):
 
 
 def model_seconds(df, a, b):
-    st = df.steps_used * df.cycles
-    return a * df.n * st * (df.newton + 1.0) + b * st
+    st = df.steps_used * df.all_cycles
+    return a * df.steps_used * df.seg_cycles * (df.newton + 1.0) + b * st
+
+
+def _stage_work(s):
+    """(segment-periods, periods) of a solve, counting its warm-start stages (grid x periods)."""
+    seg, cyc = s["n"] * s["cycles"], s["cycles"]
+    for stage in filter(None, s.get("warm_start", "").split(",")):
+        m, c = stage.split("x")
+        if c.isdigit():
+            seg += int(m) * int(c)
+            cyc += int(c)
+    return seg, cyc
 
 
 def run(groups, n, steps, tol, repeats=1, **kw):
@@ -127,8 +138,10 @@ def run(groups, n, steps, tol, repeats=1, **kw):
             return dict(n=n, steps=steps, tol=tol, failed=str(e))
         s = r.summary
         times.append(s["seconds"])
+    seg_cycles, all_cycles = _stage_work(s)
     d = dict(n=n, steps=steps, tol=tol, failed="", seconds=statistics.median(times),
              steps_used=s["steps_per_period"], refinements=s["refinements"], cycles=s["cycles"],
+             seg_cycles=seg_cycles, all_cycles=all_cycles, warm_start=s.get("warm_start", ""),
              converged=s["converged"], newton=s["newton_iterations_mean"])
     d.update({q: s[q] for q in QUANTITIES})
     return d
@@ -292,8 +305,9 @@ def main(argv=None):
     df["measured_seconds"] = df["seconds"]
     df["seconds"] = model_seconds(df, a, b)
     print(f"\nrun-time model (used for the fronts; the machine is shared, so single timings "
-          f"scatter): t = {a * 1e9:.1f} ns x n x steps x (Newton iterations per step + 1) + "
-          f"{b * 1e9:.0f} ns x steps; measured / model: median {r50:.2f}, 90 % {r90:.2f}")
+          f"scatter): t = {a * 1e9:.1f} ns x segment-steps (all warm-start stages) x "
+          f"(Newton iterations per step + 1) + {b * 1e9:.0f} ns x steps; measured / model: "
+          f"median {r50:.2f}, 90 % {r90:.2f}")
 
     # ---------------------------------------------------------------- per-case tables
     pct = dict(float_format=lambda x: f"{x:8.3f}")

@@ -81,11 +81,12 @@ def _add_table(sub):
     p = sub.add_parser("table", help="build or inspect effective-length tables")
     tsub = p.add_subparsers(dest="table_cmd", required=True)
     b = tsub.add_parser("build", help="build a table (resumes an interrupted build)")
-    for ax, (lo, hi, n) in {"Ca": (1e-2, 1e5, 37), "B": (1e-3, 1e3, 9), "L": (0.1, 100, 17),
-                            "KC": (3, 1000, 9)}.items():
-        b.add_argument(f"--{ax}-min", type=float, default=lo)
-        b.add_argument(f"--{ax}-max", type=float, default=hi)
-        b.add_argument(f"--{ax}-points", type=int, default=n)
+    for ax in ("Ca", "B", "L", "KC"):
+        # default: the shipped table's axis; any of the three options makes a log-spaced axis
+        # (with the missing ends or count taken from the shipped one)
+        b.add_argument(f"--{ax}-min", type=float, default=None)
+        b.add_argument(f"--{ax}-max", type=float, default=None)
+        b.add_argument(f"--{ax}-points", type=int, default=None)
     b.add_argument("--S", type=float, default=0.03)
     b.add_argument("--rho-ratio", type=float, default=0.9)
     b.add_argument("--n", type=int, default=48)
@@ -106,9 +107,22 @@ def _add_table(sub):
 
 def _cmd_table_build(a):
     import numpy as np
-    from .table import TableSpec, build, info
-    axes = {ax: list(np.geomspace(getattr(a, f"{ax}_min"), getattr(a, f"{ax}_max"),
-                                  getattr(a, f"{ax}_points"))) for ax in ("Ca", "B", "L", "KC")}
+    from .table import TableSpec, build, info, kc_kinks
+    shipped = TableSpec()
+    axes = {}
+    for ax in ("Ca", "B", "L", "KC"):
+        lo, hi, n = (getattr(a, f"{ax}_{k}") for k in ("min", "max", "points"))
+        if lo is None and hi is None and n is None:
+            continue
+        d = getattr(shipped, ax)
+        lo, hi, n = (d[0] if lo is None else lo), (d[-1] if hi is None else hi), n or len(d)
+        if not (0 < lo < hi) or n < 2:
+            raise SystemExit(f"blade table build: --{ax}-min {lo:g} / --{ax}-max {hi:g} / "
+                             f"--{ax}-points {n}: need 0 < min < max and at least 2 points")
+        vals = np.geomspace(lo, hi, n)
+        if ax == "KC":  # keep nodes on the kinks of the coefficient laws inside the range
+            vals = np.union1d(vals, [k for k in kc_kinks() if lo < k < hi])
+        axes[ax] = list(vals)
     spec = TableSpec(**axes, S=a.S, rho_ratio=a.rho_ratio, n=a.n,
                      steps_per_period=a.steps_per_period)
     ds = build(a.output, spec, workers=a.workers, scheduler=a.scheduler)

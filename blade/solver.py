@@ -19,7 +19,7 @@ from .model import (check_groups, dimensionless_groups, second_moment_of_area, R
                     GRAVITY)
 from ._validate import require_positive
 
-SOLVER_VERSION = "1.2"   # 1.2: warm start, subharmonic periodic states
+SOLVER_VERSION = "1.3"   # 1.2: warm start, subharmonic states; 1.3: cap-averaged figures
 
 #: defaults for a single solve; chosen from the error-vs-run-time study (docs/performance.md)
 DEFAULT_N = 128
@@ -36,6 +36,9 @@ MAX_REFINEMENTS = 3
 #: and 0.07 rad at 960 (0.3 %).
 PREDICTOR_LIMIT = 0.1
 MAX_STEPS_PER_PERIOD = 1920
+#: a run that reaches the cycle cap without a periodic state reports averages over this many
+#: last waves (fewer if the run was shorter)
+AVERAGE_CYCLES = 10
 #: coarse-to-fine start: a run with n >= WARM_START_MIN_N marches the start-up transient on
 #: grids n/4, n/16, ... (none coarser than WARM_START_COARSEST) and starts each finer grid from
 #: the interpolated moving state of the coarser one, so the fine grid only has to settle the
@@ -197,7 +200,9 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
         and of the tip excursion are both below it. A subharmonic response that repeats every
         2 or 3 waves (each of the last k cycles within ``tol`` of the one k waves earlier) is
         periodic too: the summary then reports ``period_multiple = k`` and its figures cover the
-        k waves; the stored time series (``to_dataset``) is the last wave.
+        k waves; the stored time series (``to_dataset``) is the last wave. A run that reaches
+        ``max_cycles`` without either reports averages over its last 10 waves
+        (``averaged_cycles``), flagged ``converged = False``.
     max_cycles : int
         Cycle cap; a run that reaches it returns with ``converged = False`` and a warning.
     ramp_cycles : float
@@ -411,7 +416,8 @@ def _result(out, params, forcing, n, steps, refinements, seconds, status, still_
     if status == K.CYCLE_CAP and not still_water:
         warnings.warn(f"blade solver hit the cycle cap ({cycles} cycles) before reaching a "
                       f"periodic state to tol={params['tol']:g} (Ca={params['Ca']:g}, "
-                      f"L={params['L']:g}, KC={params['KC']:g}); result flagged converged=False",
+                      f"L={params['L']:g}, KC={params['KC']:g}); result flagged converged=False, "
+                      f"its figures are averages over the last waves (up to {AVERAGE_CYCLES})",
                       RuntimeWarning, stacklevel=3)
     if status == K.TIME_LIMIT:
         warnings.warn("blade solver stopped by its wall-time guard; result flagged "
@@ -432,10 +438,16 @@ def _result(out, params, forcing, n, steps, refinements, seconds, status, still_
     tiny = 1e-300
     ncyc = int(min(cycles, cyc.shape[0]))
     period = int(cyc[ncyc - 1, K.CYC_PERIOD]) if (converged and ncyc) else 1
-    if period > 1:
-        # a response that repeats every `period` waves: the figures cover all of them (the
-        # stored time series is the last wave only; the rigid reference repeats every wave)
-        last = cyc[ncyc - period:ncyc]
+    window = period
+    if status == K.CYCLE_CAP and not still_water:
+        # no periodic state: the figures are averages over the last waves (a statistically
+        # steady response), not the values of whichever wave came last
+        window = max(1, min(AVERAGE_CYCLES, ncyc - math.ceil(params["ramp_cycles"]) - 1))
+    if window > 1:
+        # a response that repeats every `period` waves, or one that does not repeat: the figures
+        # cover the last `window` waves (the stored time series is the last wave only; the rigid
+        # reference repeats every wave)
+        last = cyc[ncyc - window:ncyc]
         rms = float(np.sqrt(np.mean(last[:, K.CYC_RMS] ** 2)))
         fmax = float(np.max(last[:, K.CYC_FMAX]))
         P = float(np.mean(last[:, K.CYC_POWER]))
@@ -466,6 +478,7 @@ def _result(out, params, forcing, n, steps, refinements, seconds, status, still_
         "cycles": int(cycles),
         "converged": bool(converged),
         "period_multiple": period,
+        "averaged_cycles": window,
         "seconds": float(seconds),
         "steps_per_period": int(steps),
         "n": int(n),

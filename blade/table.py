@@ -2,7 +2,7 @@
 store (netCDF), resume, and look up.
 
 A table fixes ``S``, ``rho_ratio``, the coefficient models and the solver resolution (all stored
-as attributes) and spans log-spaced axes of the four groups that matter most. Lookups interpolate
+as attributes) and spans logarithmic axes of the four groups that matter most. Lookups interpolate
 ``log(l_e/l)`` multilinearly in ``(log Ca, log B, log L, log KC)``: the paper's asymptotes are
 power laws (``l_e/l ~ (Ca L)^(-1/4)``, ``~ Ca^(-1/3)``, ``-> 1``), which are straight lines in
 log-log, so log-space interpolation is exact on them and its error is confined to the
@@ -38,14 +38,42 @@ class PartialBuildError(RuntimeError):
     """A partial build on disk does not match the requested build or is corrupt."""
 
 
+def kc_kinks():
+    """KC where the default coefficient laws have kinks (blade.coefficients): C_M switches from
+    the 1 + 0.35 KC^(2/3) branch to the dip 1 + (KC - 18)^2/49 and from the dip to
+    1 + 0.15 KC^(2/3); C_D = 10 KC^(-1/3) reaches its floor 1.95. Linear interpolation across a
+    kink is first-order, so the default KC axis has nodes on them."""
+    from scipy.optimize import brentq
+    up = brentq(lambda k: 0.35 * k ** (2 / 3) - (k - 18) ** 2 / 49, 3.0, 18.0)
+    down = brentq(lambda k: 0.15 * k ** (2 / 3) - (k - 18) ** 2 / 49, 20.0, 60.0)
+    floor = (10.0 / 1.95) ** 3
+    return up, down, floor
+
+
+def default_axis(name):
+    """The default table axis ``name`` ("B", "L" or "KC"); see TableSpec."""
+    if name == "B":
+        return [1e-3, 1e-2, 1e-1] + list(np.geomspace(1.0, 300.0, 9))
+    if name == "L":
+        return list(np.geomspace(0.1, 1.0, 5)[:-1]) + list(np.geomspace(1.0, 100.0, 11))
+    if name == "KC":
+        up, down, floor = kc_kinks()
+        return (list(np.geomspace(3.0, up, 5)) + list(np.geomspace(up, down, 5)[1:])
+                + [float(np.sqrt(down * floor)), floor, 1000.0])
+    raise ValueError(f"no default axis {name!r}")
+
+
 @dataclass
 class TableSpec:
     """What a table build computes: its axes and the fixed inputs of every solve."""
 
-    Ca: list = field(default_factory=lambda: list(np.geomspace(1e-2, 1e5, 37)))
-    B: list = field(default_factory=lambda: list(np.geomspace(1e-3, 1e3, 9)))
-    L: list = field(default_factory=lambda: list(np.geomspace(0.1, 100.0, 17)))
-    KC: list = field(default_factory=lambda: list(np.geomspace(3.0, 1000.0, 9)))
+    # default axes (docs/tables.md, "Grid"): chosen from 1-D interpolation-error scans per axis.
+    # Ca 6 per decade; B dense where buoyancy matters (1-300), sparse below 1 where it does not;
+    # L 4 per decade below 1, 5 above; KC with nodes on the kinks of the coefficient laws.
+    Ca: list = field(default_factory=lambda: list(np.geomspace(1e-2, 1e5, 43)))
+    B: list = field(default_factory=lambda: default_axis("B"))
+    L: list = field(default_factory=lambda: default_axis("L"))
+    KC: list = field(default_factory=lambda: default_axis("KC"))
     S: float = 0.03
     rho_ratio: float = 0.9
     n: int = 48                 # with 80 steps: <= 0.5 % discretisation error in l_e
@@ -564,7 +592,9 @@ def info(ds):
     lines = [ds.attrs.get("title", "effective-length table")]
     for c in ("Ca", "B", "L", "KC"):
         v = ds[c].values
-        lines.append(f"  {c:>3}: {v.size:3d} points, {v.min():.3g} .. {v.max():.3g} (log-spaced)")
+        r = np.diff(np.log(v))
+        spacing = "log-uniform" if np.ptp(r) < 1e-6 * max(r.max(), 1e-300) else "log, non-uniform"
+        lines.append(f"  {c:>3}: {v.size:3d} points, {v.min():.3g} .. {v.max():.3g} ({spacing})")
     n = int(np.prod([ds.sizes[c] for c in ("Ca", "B", "L", "KC")]))
     conv = int(ds["converged"].sum())
     lines.append(f"  points: {n}, converged: {conv}, failed: {int((ds['status'] == 2).sum())}")
@@ -620,7 +650,10 @@ def check_accuracy(points=200, seed=1, kind="dissipation", table=None):
     Points are drawn log-uniformly inside the axes and solved with the table's own fixed inputs
     (S, rho_ratio, C_F, resolution), so the errors measure the interpolation alone. Returns a
     dict: ``errors`` (relative, all solved points), ``clean`` (points whose 16 surrounding cells
-    were all solved, not filled), ``failed`` (direct solves that raised).
+    were all solved, not filled), ``failed`` (direct solves that raised), and ``records`` (one
+    dict per solved point: its groups, ``table`` and ``direct`` values, ``error``, ``clean``,
+    ``converged`` -- False where the direct solve hit the cycle cap, so that its value is not a
+    periodic state -- and ``period_multiple``).
     """
     from .solver import solve, SolverError
     ds = default() if table is None else table
@@ -629,7 +662,7 @@ def check_accuracy(points=200, seed=1, kind="dissipation", table=None):
            for c in ("Ca", "B", "L", "KC")}
     est = effective_length(pts["Ca"], pts["B"], pts["L"], pts["KC"], kind=kind, table=ds,
                            warn=False)
-    errors, clean, failed = [], [], 0
+    errors, clean, failed, records = [], [], 0, []
     filled = ds["filled"].values if "filled" in ds else None
     for i in range(points):
         p = {c: pts[c][i] for c in pts}
@@ -651,7 +684,12 @@ def check_accuracy(points=200, seed=1, kind="dissipation", table=None):
             ax = ds[c].values
             j = int(np.clip(np.searchsorted(ax, p[c]) - 1, 0, ax.size - 2))
             cells.append(slice(j, j + 2))
-        if filled is None or not filled[tuple(cells)].any():
+        is_clean = filled is None or not bool(filled[tuple(cells)].any())
+        if is_clean:
             clean.append(e)
+        records.append({**p, "table": float(est[i]), "direct": float(r.summary[KINDS[kind]]),
+                        "error": float(e), "clean": is_clean,
+                        "converged": bool(r.summary["converged"]),
+                        "period_multiple": int(r.summary.get("period_multiple", 1))})
     return {"errors": np.array(errors), "clean": np.array(clean), "failed": failed,
-            "points": points}
+            "points": points, "records": records}

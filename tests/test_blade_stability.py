@@ -21,6 +21,7 @@ import math
 import time
 import warnings
 
+import numpy as np
 import pytest
 
 from blade.solver import DivergenceError, solve
@@ -116,3 +117,30 @@ def test_subharmonic_response_is_periodic(name):
     r = solve(**groups, n=64)
     last = r.cycle_metrics[-k:, 0]
     assert (last.max() - last.min()) / last.max() > 1e-3
+
+
+def test_cycle_cap_reports_averages_over_the_last_waves():
+    """A run stopped by the cycle cap reports averages over its last waves, not the last wave:
+    the figures are the means of the per-cycle metrics, flagged converged=False."""
+    from blade import _kernel as K
+    groups = dict(Ca=36.0, B=0.15, KC=20.6, L=3.03, S=0.02, rho_ratio=0.95)
+    with pytest.warns(RuntimeWarning, match="cycle cap"):
+        r = solve(**groups, n=32, max_cycles=6)
+    s, cm = r.summary, r.cycle_metrics
+    assert not s["converged"] and s["averaged_cycles"] == 4   # 6 waves minus ramp and one
+    last = cm[-4:]
+    assert s["power"] == pytest.approx(np.mean(last[:, K.CYC_POWER]), rel=1e-12)
+    assert s["force_rms"] == pytest.approx(np.sqrt(np.mean(last[:, K.CYC_RMS] ** 2)), rel=1e-12)
+    assert s["force_max"] == pytest.approx(np.max(last[:, K.CYC_FMAX]), rel=1e-12)
+
+
+def test_non_periodic_blade_figures_are_smooth_in_the_inputs():
+    """Stability-map point w0300 never becomes periodic. With figures averaged over the last 10
+    waves, a 0.1 % change of Ca moves le_dissipation by about 1 % (the last wave alone moved
+    it by several per cent, docs/tables.md)."""
+    base = dict(B=27.3434, KC=108.842, L=4.54773, S=0.022625, rho_ratio=0.398173, n=64)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        les = [solve(Ca, **base).summary for Ca in (11241.1 * 0.999, 11241.1 * 1.001)]
+    assert not les[0]["converged"] and les[0]["averaged_cycles"] == 10
+    assert les[0]["le_dissipation"] == pytest.approx(les[1]["le_dissipation"], rel=0.03)

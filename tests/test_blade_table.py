@@ -121,3 +121,42 @@ def test_dimensional_helper_matches_groups():
                                            section=1 / 6)
     b = blade.effective_length(g.Ca, g.B, g.L, g.KC)
     np.testing.assert_allclose(a, b)
+
+
+def test_default_kc_axis_has_nodes_on_the_coefficient_kinks():
+    """Linear interpolation across a kink of C_M(KC) or C_D(KC) is first order, so the default
+    KC axis puts nodes on them. Each returned KC is a kink: the one-sided slopes of the
+    coefficient law differ there, and the laws are continuous."""
+    from blade.coefficients import (added_mass_coefficient_keulegan_carpenter as cm,
+                                    drag_coefficient_graham as cd)
+    up, down, floor = T.kc_kinks()
+    assert 9.0 < up < 9.5 and 25.5 < down < 26.5 and floor == pytest.approx(134.864, rel=1e-4)
+    eps = 1e-4
+    for k, law in ((up, cm), (down, cm), (floor, cd)):
+        left = (law(k) - law(k * (1 - eps))) / (k * eps)
+        right = (law(k * (1 + eps)) - law(k)) / (k * eps)
+        assert abs(left - right) > 0.01 * max(abs(left), abs(right), 1e-3), k
+        assert law(k * (1 + 1e-9)) == pytest.approx(law(k * (1 - 1e-9)), abs=1e-6)
+    axis = T.TableSpec().KC
+    for k in (up, down, floor):
+        assert min(abs(np.log(np.asarray(axis) / k))) < 1e-9
+    ds = T.default()
+    np.testing.assert_allclose(sorted(ds.KC.values), axis, rtol=1e-9)
+
+
+def test_cli_table_build_custom_axes_keep_the_kc_kinks(tmp_path, capsys):
+    """`blade table build` with a custom KC range: log-spaced nodes plus the coefficient kinks
+    inside it; axes not given stay the shipped ones (here only their ranges are shrunk)."""
+    from blade.cli import main
+    out = tmp_path / "t.nc"
+    rc = main(["table", "build", "--Ca-min", "0.1", "--Ca-max", "10", "--Ca-points", "2",
+               "--B-min", "1", "--B-max", "10", "--B-points", "2", "--L-min", "1", "--L-max", "3",
+               "--L-points", "2", "--KC-min", "5", "--KC-max", "30", "--KC-points", "2",
+               "--workers", "1", "-o", str(out)])
+    assert rc == 0
+    ds = T.open_table(out)
+    up, down, _ = T.kc_kinks()
+    np.testing.assert_allclose(ds.KC.values, [5.0, up, down, 30.0], rtol=1e-12)
+    assert ds.le_rms.shape == (2, 2, 2, 4) and np.all(np.isfinite(ds.le_rms.values))
+    with pytest.raises(SystemExit, match="KC-min"):
+        main(["table", "build", "--KC-min", "50", "--KC-max", "10", "-o", str(tmp_path / "x.nc")])
