@@ -71,6 +71,8 @@ def main(argv=None):
         ax[0].set(xlabel="direct solve  l_e/l", ylabel="table lookup  l_e/l",
                   title=f"le_{a.kind}: table against direct solves")
         ax[1].axhline(3, color="k", lw=0.8, ls="--")
+        ax[1].text(ax[1].get_xlim()[0] * 1.5, 3.4, "3 % (issue target for the 95th percentile)",
+                   fontsize=8)
         ax[1].set(xlabel="Ca L", ylabel="relative error [%]", title="interpolation error")
         ax[0].legend(fontsize=8)
         fig.tight_layout()

@@ -68,8 +68,10 @@ def test_default_table_is_physical_and_complete():
     # near-rigid corner: l_e/l -> 1 (Ca L << 1, moderate KC)
     rigid = ds.le_rms.sel(Ca=ds.Ca[0], L=ds.L[0]).values
     np.testing.assert_allclose(rigid, 1.0, atol=0.03)
-    # le_rms stays at or below ~1.2 except in the inertia-dominated KC = 3 corner (docs/tables.md)
+    # le_rms stays at or below ~1.2 except in the inertia-dominated corner KC < 6, where a stiff
+    # blade moves against the water (docs/tables.md); le_dissipation is below 1.2 for KC >= 12
     assert float(ds.le_rms.where(ds.KC > 5).max()) <= 1.25
+    assert float(ds.le_dissipation.where((ds.KC >= 12) & (ds.status == 0)).max()) <= 1.2
 
 
 def test_lookup_broadcasts_numpy_and_xarray_and_flags_extrapolation():
@@ -100,19 +102,22 @@ def test_lookup_rejects_bad_input():
 
 
 def test_shipped_table_accuracy_on_a_small_random_sample():
-    """Interpolation error against direct solves at the table's own settings (the 200-point
-    figure is in docs/tables.md, from benchmarks/table_accuracy.py).
+    """Interpolation error against direct solves at the table's own settings (the 300- and
+    800-point figures are in docs/tables.md, from benchmarks/table_accuracy.py).
 
-    The median meets the issue's target (<= 1 %). The 95th percentile does NOT meet its 3 %
-    target: 200 points give ~10 %, from non-smooth regions (inertia-dominated KC < 6, cells next
-    to solver failures). The bound below guards the current level against regressions; the gap
-    is stated in docs/tables.md and in the table issue.
+    The median meets the issue's target (<= 1 %; 0.3 % at 300 points). The 95th percentile over
+    all solved points does NOT meet its 3 % target at 300 points (5.0 %: cells next to solver
+    failures, nearby multiple periodic states, low KC); on this 40-point sample the clean cells
+    give 2.1 % and all points 2.7 %. The bounds guard that level with a margin for the sample.
     """
     r = T.check_accuracy(points=40, seed=7)
     clean = r["clean"]
     assert clean.size >= 25
     assert np.median(clean) <= 0.01
-    assert np.percentile(clean, 95) <= 0.15
+    assert np.percentile(clean, 95) <= 0.04
+    assert np.median(r["errors"]) <= 0.01
+    rec = r["records"]
+    assert len(rec) == r["errors"].size and all(np.isfinite(x["direct"]) for x in rec)
 
 
 def test_dimensional_helper_matches_groups():
