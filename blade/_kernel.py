@@ -440,8 +440,9 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
     last completed cycle; ``cyc_metrics`` (max_cycles x NCYC) the force RMS, tip excursion,
     absorbed power, largest predictor correction [rad], largest |Fx|, tip x range, drag
     dissipation of every cycle, and in the last one the period of the state found (in wave
-    periods: 1, or 2..MAX_PERIOD_MULTIPLE for a subharmonic response that repeats every k waves). With ``predictor_limit > 0`` a
-    cycle whose largest correction exceeds it ends the run with TOO_COARSE.
+    periods: 1, or 2..MAX_PERIOD_MULTIPLE for a subharmonic response that repeats every k
+    waves). With ``predictor_limit > 0`` a cycle whose largest correction exceeds it ends the
+    run with TOO_COARSE.
     ``warm_levels`` (4 x N, or 0 x N for a start from rest at ``theta_init``) holds the angles of
     the last four steps of a run on another grid, interpolated to this one: the march then
     continues a moving blade with full BDF2 history at t = 0 (a whole number of periods).
@@ -716,8 +717,8 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                 xr_hist[j, k] = xr[k]
                 xi_hist[j, k] = xi[k]
                 ten_hist[j, k] = Gr[k] * s + Gi[k] * c
-            Frig, Prig, Drig = _rigid_reference(N, h, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin,
-                                          ramp, dramp, cD, cF, cAM, cFK)
+            Frig, Prig, Drig = _rigid_reference(N, h, tc, ts, nh, z0, dz, nz, ucos, usin, wcos,
+                                                wsin, ramp, dramp, cD, cF, cAM, cFK)
             u0, w0, ut0, wt0 = _flow(0.0, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin,
                                      ramp, dramp)
             rec[j, REC_FX] = Fx

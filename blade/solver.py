@@ -129,8 +129,8 @@ class BladeResult:
                 "power_rigid": v(("time",), rec[:, R.REC_PRIG], "1",
                                  "power taken from the flow by the rigid upright blade"),
                 "dissipation": v(("time",), rec[:, R.REC_DISS], "1",
-                                 "drag dissipation int C_D|u_n|^3/2 + C_F|u_t|^3/2 ds "
-                                 "/ (EI U_w / l^2)"),
+                                 "drag dissipation, integral over s of (Ca/2)(C_D |u_n|^3 + "
+                                 "C_F |u_t|^3) (relative velocities) / (EI U_w / l^2)"),
                 "dissipation_rigid": v(("time",), rec[:, R.REC_DRIG], "1",
                                        "drag dissipation of the rigid upright blade"),
                 "u_base": v(("time",), rec[:, R.REC_U0], "1", "horizontal velocity at the base / U_w"),
