@@ -165,3 +165,22 @@ def test_cli_table_build_custom_axes_keep_the_kc_kinks(tmp_path, capsys):
     assert ds.le_rms.shape == (2, 2, 2, 4) and np.all(np.isfinite(ds.le_rms.values))
     with pytest.raises(SystemExit, match="KC-min"):
         main(["table", "build", "--KC-min", "50", "--KC-max", "10", "-o", str(tmp_path / "x.nc")])
+
+
+def test_shipped_table_is_reproducible_by_its_build_command():
+    """The shipped table is what `benchmarks/build_default_table.py` (TableSpec defaults) builds
+    with the current solver: same fingerprint (axes, fixed inputs, SOLVER_VERSION), and grid
+    points re-solved now give the stored values. A change to the solver's answers without a
+    rebuild (or a version bump) fails here."""
+    import dataclasses
+    ds = T.default()
+    spec = T.TableSpec()
+    assert ds.attrs["fingerprint"] == spec.fingerprint()
+    rng = np.random.default_rng(11)
+    ok = np.argwhere(ds.status.values == 0)
+    for idx in ok[rng.choice(len(ok), 6, replace=False)]:
+        Ca, B, L, KC = (float(ds[c].values[i]) for c, i in zip(("Ca", "B", "L", "KC"), idx))
+        vals = T._solve_point(Ca, B, L, KC, dataclasses.asdict(spec))
+        for var, v in zip(T.VARIABLES, vals[:4]):
+            assert v == pytest.approx(float(ds[var].values[tuple(idx)]), rel=1e-9), (var, Ca, B,
+                                                                                     L, KC)
