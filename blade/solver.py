@@ -306,14 +306,21 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
     seconds = time.perf_counter() - t_start
     if status in (K.DIVERGED, K.NEWTON_FAILED, K.THROUGH_BED):
         why = {K.DIVERGED: "diverged", K.NEWTON_FAILED: "nonlinear iteration did not converge",
-               K.THROUGH_BED: "let the blade pass through the bed (a whipping tip the time step "
-                              "cannot follow)"}[status]
+               K.THROUGH_BED: "let the blade pass through the bed (the tip drove into it "
+                              "faster than the bed contact could stop it)"}[status]
         t_fail = fail_step * 2 * math.pi / steps
+        if adapt and refinements >= MAX_REFINEMENTS:
+            hint = ("hint: the step was already refined; this usually is a very flexible blade "
+                    "laid over by a large excursion whose tip hooks into the bed or which folds "
+                    "into a loop, events the model has no contact physics for, and there more "
+                    "steps_per_period or a finer n do not help (docs/performance.md, 'What "
+                    "fails'); blade.effective_length gives a flagged estimate from the table")
+        else:
+            hint = "hint: try more steps per period (steps_per_period) or a finer grid (n)"
         raise DivergenceError(
             f"blade solver {why} at t = {t_fail / (2 * math.pi):.3f} periods (cycle {cycles + 1}) "
             f"with Ca={Ca:g}, B={B:g}, KC={KC:g}, L={L:g}, S={S:g}, rho_ratio={rho_ratio:g}, "
-            f"n={n}, steps_per_period={steps} after {refinements} refinement(s); "
-            "hint: try more steps per period (steps_per_period) or a finer grid (n)",
+            f"n={n}, steps_per_period={steps} after {refinements} refinement(s); {hint}",
             time=t_fail, cycle=cycles + 1, params=params)
     res = _result(out, params, forcing, n, steps, refinements, seconds, status, still_water)
     res.summary["warm_start"] = ",".join(f"{m}x{c}" if c >= 0 else f"{m}x(dropped)"
