@@ -79,12 +79,9 @@ def compile_time(n, cold):
 
 # --------------------------------------------------------------------------- run time
 def _segment_steps(s):
-    """Segment-steps a run paid: every warm-start stage (grid x periods) plus the fine grid."""
-    total = 0
-    for stage in filter(None, s["warm_start"].split(",")):
-        m, c = stage.split("x")
-        if c.isdigit():
-            total += int(m) * int(c)
+    """Segment-steps a run paid: every warm-start stage (grid x periods, dropped ones included)
+    plus the final fine-grid run."""
+    total = sum(int(m) * int(c) for m, c in re.findall(r"(\d+)x(\d+)", s["warm_start"]))
     return (total + s["n"] * s["cycles"]) * s["steps_per_period"]
 
 
@@ -233,7 +230,7 @@ def breakdown(n=512, reps=2000):
     coef = (0.5 * cd * Ca, 0.5 * cf * Ca, 0.5 * math.pi ** 2 * cm * Ca / KC,
             2 * math.pi * Ca * S / KC, 2 * math.pi * Ca * S / KC * CASE["rho_ratio"] * L, L,
             1.5 / (2 * math.pi / 120))
-    names = ["evaluate: positions, kinematics, forces", "tip integral, residual, Jacobian diag.",
+    names = ["evaluate: positions, kinematics, forces", "tip integral, residual, Jac. (unfused)",
              "O(N) sweep (2 passes)"]
     out = []
     for w, name in enumerate(names):

@@ -114,13 +114,13 @@ def model_seconds(df, a, b):
 
 
 def _stage_work(s):
-    """(segment-periods, periods) of a solve, counting its warm-start stages (grid x periods)."""
+    """(segment-periods, periods) of a solve, counting its warm-start stages (grid x periods,
+    dropped ones included)."""
+    import re
     seg, cyc = s["n"] * s["cycles"], s["cycles"]
-    for stage in filter(None, s.get("warm_start", "").split(",")):
-        m, c = stage.split("x")
-        if c.isdigit():
-            seg += int(m) * int(c)
-            cyc += int(c)
+    for m, c in re.findall(r"(\d+)x(\d+)", s.get("warm_start", "")):
+        seg += int(m) * int(c)
+        cyc += int(c)
     return seg, cyc
 
 

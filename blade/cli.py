@@ -115,7 +115,9 @@ def _cmd_table_build(a):
         if lo is None and hi is None and n is None:
             continue
         d = getattr(shipped, ax)
-        lo, hi, n = (d[0] if lo is None else lo), (d[-1] if hi is None else hi), n or len(d)
+        lo = d[0] if lo is None else lo
+        hi = d[-1] if hi is None else hi
+        n = len(d) if n is None else n
         if not (0 < lo < hi) or n < 2:
             raise SystemExit(f"blade table build: --{ax}-min {lo:g} / --{ax}-max {hi:g} / "
                              f"--{ax}-points {n}: need 0 < min < max and at least 2 points")

@@ -19,7 +19,7 @@ from .model import (check_groups, dimensionless_groups, second_moment_of_area, R
                     GRAVITY)
 from ._validate import require_positive
 
-SOLVER_VERSION = "1.3"   # 1.2: warm start, subharmonic states; 1.3: cap-averaged figures
+SOLVER_VERSION = "1.4"   # 1.2 warm start, subharmonic states; 1.3 cap averages; 1.4 cap means, not envelopes
 
 #: defaults for a single solve; chosen from the error-vs-run-time study (docs/performance.md)
 DEFAULT_N = 128
@@ -200,8 +200,9 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
         and of the tip excursion are both below it. A subharmonic response that repeats every
         2 or 3 waves (each of the last k cycles within ``tol`` of the one k waves earlier) is
         periodic too: the summary then reports ``period_multiple = k`` and its figures cover the
-        k waves; the stored time series (``to_dataset``) is the last wave. A run that reaches
-        ``max_cycles`` without either reports averages over its last 10 waves
+        k waves (RMS and power over them, the largest force and the whole tip range); the stored
+        time series (``to_dataset``) is the last wave. A run that reaches ``max_cycles`` without
+        either reports the means of the per-wave figures over its last 10 waves
         (``averaged_cycles``), flagged ``converged = False``.
     max_cycles : int
         Cycle cap; a run that reaches it returns with ``converged = False`` and a warning.
@@ -231,7 +232,8 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
         (n/4, n/16, ...; none below 32 segments) and start the fine grid from their interpolated
         moving state. The periodic state is the same (to ``tol``); only the time to reach it
         falls. The summary reports the stages (``warm_start``, e.g. ``"32x9,128x3"`` = grid x
-        periods) and ``coarse_cycles``; ``cycles`` counts the fine grid only.
+        periods; ``(dropped)`` marks a run whose state was not used) and ``coarse_cycles``;
+        ``cycles`` counts the final fine-grid run only.
 
     Returns
     -------
@@ -278,10 +280,14 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
                    warm[3] if warm is not None else th0, still_water, max_seconds, t_start,
                    bed_gap, limit, warm)
         status, cycles, fail_step = out[0], out[1], out[2]
-        if warm is not None and status != K.OK:
-            # the warm start is only a shortcut to the same periodic state: anything unusual
-            # (a fast event for the accuracy control, a failure, the cycle cap) reruns from rest
-            warm, stages = None, stages + [(n, -1)]
+        if warm is not None and status in (K.TOO_COARSE, K.DIVERGED, K.NEWTON_FAILED,
+                                           K.THROUGH_BED):
+            # the warm start is only a shortcut to the same periodic state: a fast event for the
+            # accuracy control or a failure reruns from rest at the same step, so that the run
+            # then refines exactly as one from rest would (the warm run's predictor error would
+            # pick another step). A warm run that reaches the cycle cap or the wall-time guard
+            # is kept: a run from rest would only repeat the same waves.
+            warm, stages = None, stages + [(n, int(cycles), False)]
             continue
         if status == K.TOO_COARSE:
             # the indicator scales about like dt at such events: jump straight to enough steps
@@ -323,9 +329,12 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
             f"n={n}, steps_per_period={steps} after {refinements} refinement(s); {hint}",
             time=t_fail, cycle=cycles + 1, params=params)
     res = _result(out, params, forcing, n, steps, refinements, seconds, status, still_water)
-    res.summary["warm_start"] = ",".join(f"{m}x{c}" if c >= 0 else f"{m}x(dropped)"
-                                         for m, c in stages)
-    res.summary["coarse_cycles"] = int(sum(c for m, c in stages if m != n and c > 0))
+    # stages as grid x periods; "(dropped)" marks a run whose state was not used (a coarse
+    # stage that did not settle, or a warm fine run followed by one from rest): the string
+    # accounts for all the work before the final run
+    res.summary["warm_start"] = ",".join(f"{m}x{c}" + ("" if ok else "(dropped)")
+                                         for m, c, ok in stages)
+    res.summary["coarse_cycles"] = int(sum(c for m, c, ok in stages if m != n))
     res.summary["accuracy_refinements"] = accuracy_refinements
     res.summary["accuracy_fallback"] = accuracy_fallback
     if accuracy_fallback or (control and res.summary["predictor_error"] > PREDICTOR_LIMIT):
@@ -383,8 +392,8 @@ def _coarse_start(n, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton
                    tol * WARM_STAGE_TOL_FACTOR, newton_tol, max_newton, *physics, th0, False,
                    max_seconds, t_start, bed_gap, 0.0, levels)
         if out[0] != K.OK:
-            return None, stages + [(m, -1)]
-        stages.append((m, int(out[1])))
+            return None, stages + [(m, int(out[1]), False)]
+        stages.append((m, int(out[1]), True))
         levels = regrid_angles(out[6][-4:], finer)
     return levels, stages
 
@@ -453,13 +462,20 @@ def _result(out, params, forcing, n, steps, refinements, seconds, status, still_
     if window > 1:
         # a response that repeats every `period` waves, or one that does not repeat: the figures
         # cover the last `window` waves (the stored time series is the last wave only; the rigid
-        # reference repeats every wave)
+        # reference repeats every wave; force_mean and predictor_error stay of the last wave)
         last = cyc[ncyc - window:ncyc]
         rms = float(np.sqrt(np.mean(last[:, K.CYC_RMS] ** 2)))
-        fmax = float(np.max(last[:, K.CYC_FMAX]))
         P = float(np.mean(last[:, K.CYC_POWER]))
         Dv = float(np.mean(last[:, K.CYC_DISS]))
-        tip_range = float(np.max(last[:, K.CYC_TIPMAX]) - np.min(last[:, K.CYC_TIPMIN]))
+        if period > 1:
+            # one state of k waves: its maximum force and its whole tip range
+            fmax = float(np.max(last[:, K.CYC_FMAX]))
+            tip_range = float(np.max(last[:, K.CYC_TIPMAX]) - np.min(last[:, K.CYC_TIPMIN]))
+        else:
+            # no repeating state: the typical wave, i.e. the means of the per-wave figures
+            # (an envelope would grow with the window)
+            fmax = float(np.mean(last[:, K.CYC_FMAX]))
+            tip_range = float(np.mean(last[:, K.CYC_EXC]))
 
     def ratio(a, b):
         return a / b if abs(b) > tiny else float("nan")

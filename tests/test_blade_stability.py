@@ -120,8 +120,8 @@ def test_subharmonic_response_is_periodic(name):
 
 
 def test_cycle_cap_reports_averages_over_the_last_waves():
-    """A run stopped by the cycle cap reports averages over its last waves, not the last wave:
-    the figures are the means of the per-cycle metrics, flagged converged=False."""
+    """A run stopped by the cycle cap reports the means of the per-wave figures over its last
+    waves, not the last wave (and not an envelope, which would grow with the window)."""
     from blade import _kernel as K
     groups = dict(Ca=36.0, B=0.15, KC=20.6, L=3.03, S=0.02, rho_ratio=0.95)
     with pytest.warns(RuntimeWarning, match="cycle cap"):
@@ -131,16 +131,24 @@ def test_cycle_cap_reports_averages_over_the_last_waves():
     last = cm[-4:]
     assert s["power"] == pytest.approx(np.mean(last[:, K.CYC_POWER]), rel=1e-12)
     assert s["force_rms"] == pytest.approx(np.sqrt(np.mean(last[:, K.CYC_RMS] ** 2)), rel=1e-12)
-    assert s["force_max"] == pytest.approx(np.max(last[:, K.CYC_FMAX]), rel=1e-12)
+    assert s["force_max"] == pytest.approx(np.mean(last[:, K.CYC_FMAX]), rel=1e-12)
+    assert s["tip_excursion"] == pytest.approx(groups["L"] * np.mean(last[:, K.CYC_EXC]) / 2,
+                                               rel=1e-12)
 
 
 def test_non_periodic_blade_figures_are_smooth_in_the_inputs():
-    """Stability-map point w0300 never becomes periodic. With figures averaged over the last 10
-    waves, a 0.1 % change of Ca moves le_dissipation by about 1 % (the last wave alone moved
-    it by several per cent, docs/tables.md)."""
+    """Stability-map point w0300 never becomes periodic. Over five Ca within +-0.5 %, the
+    10-wave averages of le_dissipation spread by 3.6 % where the last wave alone spreads by
+    14 % (n = 64): the averaged figure is the one a table can interpolate."""
+    from blade import _kernel as K
     base = dict(B=27.3434, KC=108.842, L=4.54773, S=0.022625, rho_ratio=0.398173, n=64)
+    avg, last = [], []
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
-        les = [solve(Ca, **base).summary for Ca in (11241.1 * 0.999, 11241.1 * 1.001)]
-    assert not les[0]["converged"] and les[0]["averaged_cycles"] == 10
-    assert les[0]["le_dissipation"] == pytest.approx(les[1]["le_dissipation"], rel=0.03)
+        for f in np.linspace(0.995, 1.005, 5):
+            r = solve(11241.1 * f, **base)
+            assert not r.summary["converged"] and r.summary["averaged_cycles"] == 10
+            avg.append(r.summary["le_dissipation"])
+            last.append(r.cycle_metrics[-1, K.CYC_POWER] / r.summary["rigid_power"])
+    spread = {k: np.ptp(v) / np.mean(v) for k, v in (("avg", avg), ("last", last))}
+    assert spread["avg"] < 0.06 and spread["avg"] < 0.5 * spread["last"], spread

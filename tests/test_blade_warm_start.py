@@ -23,7 +23,7 @@ def test_stage_grids():
     assert _stage_grids(100) == []
 
 
-def test_regrid_angles_second_order():
+def test_regrid_angles_third_order():
     """Spline regridding of a smooth profile with theta(0) = 0 and theta_s(1) = 0: the error falls
     like h^3 (measured 1.5e-4, 1.9e-5, 2.4e-6 from 16, 32, 64 segments)."""
     def prof(n):
