@@ -75,3 +75,37 @@ def test_warm_start_dropped_when_the_fine_grid_needs_accuracy_control():
     assert warm["steps_per_period"] == cold["steps_per_period"] > 120
     for k in KEYS:
         assert warm[k] == cold[k], k
+
+
+def test_coarse_stage_that_does_not_settle_is_dropped_and_counted():
+    """tol = 1e-9 in 12 periods: the 32-segment stage cannot settle, so the run starts from rest
+    on the fine grid (which then reaches its own cycle cap) and the dropped stage's 12 periods
+    are reported as work."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        s = blade.solve(**HDPE20, n=128, tol=1e-9, max_cycles=12).summary
+    assert s["warm_start"] == "32x12(dropped)" and s["coarse_cycles"] == 12
+    assert not s["converged"] and s["cycles"] == 12
+
+
+def test_warm_fine_run_at_the_cycle_cap_is_kept(monkeypatch):
+    """A warm fine run that reaches the cycle cap is the answer (flagged), not a reason to repeat
+    the same waves from rest: force the fine run to stop after one period (it needs two to
+    check periodicity)."""
+    from blade import solver as S
+    original = S._run
+
+    def capped(n, steps, max_cycles, *args, **kw):
+        warm = args[-1] if args else kw.get("warm_levels")   # _run(..., warm_levels)
+        if n == 128 and warm is not None:
+            max_cycles = 1
+        return original(n, steps, max_cycles, *args, **kw)
+
+    monkeypatch.setattr(S, "_run", capped)
+    with pytest.warns(RuntimeWarning, match="cycle cap"):
+        s = blade.solve(**HDPE20, n=128).summary
+    assert s["warm_start"].startswith("32x") and "dropped" not in s["warm_start"]
+    assert s["cycles"] == 1 and not s["converged"]
+    # one warm period from a settled coarse state is already close to the periodic answer
+    ref = blade.solve(**HDPE20, n=128, warm_start=False).summary
+    assert s["le_rms"] == pytest.approx(ref["le_rms"], rel=2e-3)
