@@ -72,6 +72,12 @@ def test_default_table_is_physical_and_complete():
     # blade moves against the water (docs/tables.md); le_dissipation is below 1.2 for KC >= 12
     assert float(ds.le_rms.where(ds.KC > 5).max()) <= 1.25
     assert float(ds.le_dissipation.where((ds.KC >= 12) & (ds.status == 0)).max()) <= 1.2
+    # drag-dominated (KC >= 12): l_e/l falls with Ca; rises of more than 10 % between solved
+    # neighbours are rare jumps between periodic states (0.12 %, docs/tables.md)
+    a = ds.le_dissipation.where((ds.status == 0) & (ds.KC >= 12)).values
+    rise = a[1:] / a[:-1]
+    rise = rise[np.isfinite(rise)]
+    assert rise.size > 10000 and np.mean(rise > 1.10) < 0.005
 
 
 def test_lookup_broadcasts_numpy_and_xarray_and_flags_extrapolation():
