@@ -17,6 +17,7 @@ import numpy as np
 
 from blade.forcing import GRAVITY, wavenumber
 
+from .._kernel import madsen_fw
 from ..waves import frequency_weights
 
 RHO_DEFAULT = 1025.0
@@ -68,17 +69,8 @@ def madsen_friction_factor(excursion, roughness):
     ab, kn = float(excursion), float(roughness)
     if not (kn > 0):
         raise ValueError(f"roughness = {roughness!r} m: must be > 0")
-    if ab <= 0 or ab / kn < 1.57:
-        return 0.3
-    rhs = -0.08 + math.log10(ab / kn)
-    y = max(rhs, 1.0)
-    for _ in range(100):
-        fval = y + math.log10(y) - rhs
-        step = fval / (1.0 + 1.0 / (y * math.log(10.0)))
-        y = max(y - step, 0.5 * y)  # keep y > 0 (log10)
-        if abs(step) < 1e-14 * y:
-            break
-    return min(0.3, 1.0 / (16.0 * y * y))
+    # one implementation: the transect kernel's, which the integrator calls per node
+    return float(madsen_fw(ab, kn))
 
 
 def friction_jonswap(freq, efth, depth, cf=CF_JONSWAP, rho=RHO_DEFAULT, g=GRAVITY):
