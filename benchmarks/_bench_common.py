@@ -9,6 +9,7 @@ from __future__ import annotations
 import hashlib
 import os
 import platform
+import re
 import subprocess
 from pathlib import Path
 
@@ -54,3 +55,14 @@ def code_version():
         commit, dirty = "?", ""
     return f"{commit or '?'}{' + uncommitted changes' if dirty else ''}, " \
            f"blade/_kernel.py+solver.py sha256 {h.hexdigest()[:12]}"
+
+
+def solve_work(summary):
+    """(segment-periods, periods) a blade solve paid: its final fine-grid run plus every
+    warm-start stage in ``summary["warm_start"]`` (grid x periods, dropped ones included).
+    Times ``steps_per_period`` they are segment-steps and steps."""
+    seg, periods = summary["n"] * summary["cycles"], summary["cycles"]
+    for m, c in re.findall(r"(\d+)x(\d+)", summary.get("warm_start", "")):
+        seg += int(m) * int(c)
+        periods += int(c)
+    return seg, periods

@@ -38,7 +38,7 @@ from pathlib import Path
 #: where `blade` is imported from: the working tree, or a frozen copy (BLADE_CODE_DIR=/path,
 #: a directory holding blade/ and optionally a COMMIT file) so that every script of a run
 #: measures the same code while the working tree changes
-from _bench_common import CODE, code_version, machine_info  # noqa: E402
+from _bench_common import CODE, code_version, machine_info, solve_work  # noqa: E402
 sys.path.insert(0, str(CODE))
 
 CASE = dict(Ca=36.0, B=0.15, KC=20.6, L=3.03, S=0.02, rho_ratio=0.95)
@@ -78,13 +78,6 @@ def compile_time(n, cold):
 
 
 # --------------------------------------------------------------------------- run time
-def _segment_steps(s):
-    """Segment-steps a run paid: every warm-start stage (grid x periods, dropped ones included)
-    plus the final fine-grid run."""
-    total = sum(int(m) * int(c) for m, c in re.findall(r"(\d+)x(\d+)", s["warm_start"]))
-    return (total + s["n"] * s["cycles"]) * s["steps_per_period"]
-
-
 def run_times(n, steps, runs, warm_start=True):
     from blade.solver import solve
     kw = dict(n=n, steps_per_period=steps, warm_start=warm_start)
@@ -103,7 +96,8 @@ def run_times(n, steps, runs, warm_start=True):
                 max_ms=1e3 * max(inner), wall_median_ms=1e3 * statistics.median(outer),
                 cycles=s["cycles"], converged=s["converged"], refinements=s["refinements"],
                 newton_mean=s["newton_iterations_mean"], newton_max=s["newton_iterations_max"],
-                ns_per_segment_step=1e9 * statistics.median(inner) / _segment_steps(s),
+                ns_per_segment_step=1e9 * statistics.median(inner)
+                / (solve_work(s)[0] * s["steps_per_period"]),
                 le_rms=s["le_rms"], le_dissipation=s["le_dissipation"],
                 tip_excursion=s["tip_excursion"])
 

@@ -47,7 +47,7 @@ import warnings
 #: where `blade` is imported from: the working tree, or a frozen copy (BLADE_CODE_DIR=/path,
 #: a directory holding blade/ and optionally a COMMIT file) so that every script of a run
 #: measures the same code while the working tree changes
-from _bench_common import CODE, ROOT, code_version, machine_info  # noqa: E402
+from _bench_common import CODE, ROOT, code_version, machine_info, solve_work  # noqa: E402
 sys.path.insert(0, str(CODE))
 FIG = ROOT / "docs" / "figures"
 
@@ -113,17 +113,6 @@ def model_seconds(df, a, b):
     return a * df.steps_used * df.seg_cycles * (df.newton + 1.0) + b * st
 
 
-def _stage_work(s):
-    """(segment-periods, periods) of a solve, counting its warm-start stages (grid x periods,
-    dropped ones included)."""
-    import re
-    seg, cyc = s["n"] * s["cycles"], s["cycles"]
-    for m, c in re.findall(r"(\d+)x(\d+)", s.get("warm_start", "")):
-        seg += int(m) * int(c)
-        cyc += int(c)
-    return seg, cyc
-
-
 def run(groups, n, steps, tol, repeats=1, **kw):
     """Solve `repeats` times; values from the last run, time = median of summary['seconds']."""
     from blade.solver import DivergenceError, solve
@@ -138,7 +127,7 @@ def run(groups, n, steps, tol, repeats=1, **kw):
             return dict(n=n, steps=steps, tol=tol, failed=str(e))
         s = r.summary
         times.append(s["seconds"])
-    seg_cycles, all_cycles = _stage_work(s)
+    seg_cycles, all_cycles = solve_work(s)
     d = dict(n=n, steps=steps, tol=tol, failed="", seconds=statistics.median(times),
              steps_used=s["steps_per_period"], refinements=s["refinements"], cycles=s["cycles"],
              seg_cycles=seg_cycles, all_cycles=all_cycles, warm_start=s.get("warm_start", ""),
