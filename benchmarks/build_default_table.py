@@ -22,7 +22,7 @@ def main():
     dt = time.perf_counter() - t0
     print(info(ds))
     print(f"build time: {dt:.1f} s for {ds.le_rms.size} points ({dt / ds.le_rms.size * 1e3:.1f} ms/point wall)")
-    print(f"failed points (filled by scaling continuation): {int(ds.filled.sum())}")
+    print(f"failed points (filled from the solved points around them): {int(ds.filled.sum())}")
 
 
 if __name__ == "__main__":  # the spawned workers re-import this file

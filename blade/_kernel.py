@@ -70,6 +70,10 @@ BED_STIFFNESS = 1.0e2
 BED_INV_DEPTH = 1.0e2
 #: a blade more than this (over l) below the bed has tunnelled through it: reported, not used
 BED_TOLERANCE = 0.05
+#: damping of the bed contact per unit approach speed (in U_w): the Hunt-Crossley factor
+#: 1 + BED_DAMPING v multiplies the penalty while the blade moves into the bed; 8 makes an
+#: impact at the wave velocity nearly fully inelastic (restitution ~ 0)
+BED_DAMPING = 8.0
 
 
 @njit(cache=True)
@@ -195,9 +199,18 @@ def _evaluate(N, h, theta, a, hvr, hvi, har, hai, cth, sth, xr, xi, vr, vi, accr
         # pushed over by the flow lies on the bed instead of wrapping through it)
         pen = zbed - xi[k]
         if pen > 0.0:
-            # quadratic in the penetration so that force and Jacobian switch on smoothly
-            fi[k] += kbed * pen * pen * BED_INV_DEPTH
-            Kb[k] = 2.0 * kbed * pen * BED_INV_DEPTH
+            # quadratic in the penetration so that force and Jacobian switch on smoothly, and
+            # damped while the blade moves into the bed (Hunt & Crossley 1975): an impact is
+            # inelastic, as on sediment, instead of bouncing the tip back into a whip
+            kp = kbed * pen * BED_INV_DEPTH
+            vin = -L * vi[k]
+            if vin > 0.0:
+                damp = 1.0 + BED_DAMPING * vin
+                fi[k] += kp * pen * damp
+                Kb[k] = kp * (2.0 * damp + pen * BED_DAMPING * L * a)
+            else:
+                fi[k] += kp * pen
+                Kb[k] = 2.0 * kp
         else:
             Kb[k] = 0.0
         nur[k] = n

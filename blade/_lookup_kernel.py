@@ -1,5 +1,6 @@
-"""Numba kernel of the effective-length lookup: multilinear interpolation in log space with the
-paper's scaling laws continued beyond the table edges. The only hot loop of the lookup."""
+"""Numba kernel of the effective-length lookup: interpolation in log space (cubic Hermite in
+Ca, B, L; linear in KC) with the paper's scaling laws continued beyond the table edges. The only
+hot loop of the lookup."""
 from __future__ import annotations
 
 import math
@@ -34,9 +35,24 @@ def _locate(axis, v):
 
 
 @njit(cache=True)
-def interpolate(lca, lb, ll, lkc, ax_ca, ax_b, ax_l, ax_kc, logv, filled, out, flags):
+def _hermite(t, h):
+    """Cubic Hermite weights on a cell of width h at local coordinate t in [0, 1]:
+    (value at lower node, slope at lower node, value at upper node, slope at upper node)."""
+    t2 = t * t
+    t3 = t2 * t
+    return (2.0 * t3 - 3.0 * t2 + 1.0, h * (t3 - 2.0 * t2 + t),
+            -2.0 * t3 + 3.0 * t2, h * (t3 - t2))
+
+
+@njit(cache=True)
+def interpolate(lca, lb, ll, lkc, ax_ca, ax_b, ax_l, ax_kc, coef, filled, out, flags):
     """log(le) at log inputs; beyond Ca_max or L_max continue with the paper's power laws.
 
+    Inside the table: tensor-product cubic Hermite in log Ca, log B and log L, linear in log KC.
+    ``coef[q]`` (q = 0..7) holds log(le) (q = 0) and its node slopes: bit 0 of q a derivative
+    along log Ca, bit 1 along log B, bit 2 along log L (q = 7 the triple mixed one). The slopes
+    are the modified Akima ones (see ``blade.table``), so a power law (a straight line in
+    log-log) is still reproduced exactly and nothing overshoots at a kink of the data.
     Beyond Ca_max: le ~ Ca^p with p = -1/3 for L <= 0.1 (large excursion, quasi-steady), -1/4 for
     L >= 1 (small excursion, le ~ (Ca L)^(-1/4)), linear in log L between. Beyond L_max:
     le ~ L^(-1/4). Below Ca_min (rigid, le -> 1), below L_min (le independent of L once
@@ -47,27 +63,35 @@ def interpolate(lca, lb, ll, lkc, ax_ca, ax_b, ax_l, ax_kc, logv, filled, out, f
         j, wj, oj = _locate(ax_b, lb[p])
         k, wk, ok = _locate(ax_l, ll[p])
         m, wm, om = _locate(ax_kc, lkc[p])
+        a0, a1, a2, a3 = _hermite(wi, ax_ca[i + 1] - ax_ca[i])
+        b0, b1, b2, b3 = _hermite(wj, ax_b[j + 1] - ax_b[j])
+        c0, c1, c2, c3 = _hermite(wk, ax_l[k + 1] - ax_l[k])
         acc = 0.0
         anyfilled = False
-        for di in range(2):
-            fi = wi if di else 1.0 - wi
-            if fi == 0.0:
+        for dm in range(2):
+            fm = wm if dm else 1.0 - wm
+            if fm == 0.0:
                 continue
-            for dj in range(2):
-                fj = wj if dj else 1.0 - wj
-                if fj == 0.0:
-                    continue
-                for dk in range(2):
-                    fk = wk if dk else 1.0 - wk
-                    if fk == 0.0:
-                        continue
-                    for dm in range(2):
-                        fm = wm if dm else 1.0 - wm
-                        if fm == 0.0:
-                            continue
-                        acc += fi * fj * fk * fm * logv[i + di, j + dj, k + dk, m + dm]
-                        if filled[i + di, j + dj, k + dk, m + dm]:
+            mm = m + dm
+            for dk in range(2):
+                kk = k + dk
+                for dj in range(2):
+                    jj = j + dj
+                    for di in range(2):
+                        ii = i + di
+                        if filled[ii, jj, kk, mm]:
                             anyfilled = True
+                        for q in range(8):
+                            wa = (a2 if di else a0) if (q & 1) == 0 else (a3 if di else a1)
+                            if wa == 0.0:
+                                continue
+                            wb = (b2 if dj else b0) if (q & 2) == 0 else (b3 if dj else b1)
+                            if wb == 0.0:
+                                continue
+                            wc = (c2 if dk else c0) if (q & 4) == 0 else (c3 if dk else c1)
+                            if wc == 0.0:
+                                continue
+                            acc += fm * wa * wb * wc * coef[q, ii, jj, kk, mm]
         f = 0
         if oi:
             f |= FLAG_CA

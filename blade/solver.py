@@ -19,7 +19,8 @@ from .model import (check_groups, dimensionless_groups, second_moment_of_area, R
                     GRAVITY)
 from ._validate import require_positive
 
-SOLVER_VERSION = "1.4"   # 1.2 warm start, subharmonic states; 1.3 cap averages; 1.4 cap means, not envelopes
+SOLVER_VERSION = "1.5"   # 1.2 warm start, subharmonic states; 1.3 cap averages; 1.4 cap means,
+#                           not envelopes; 1.5 damped (inelastic) bed contact
 
 #: defaults for a single solve; chosen from the error-vs-run-time study (docs/performance.md)
 DEFAULT_N = 128
@@ -37,7 +38,9 @@ MAX_REFINEMENTS = 3
 PREDICTOR_LIMIT = 0.1
 MAX_STEPS_PER_PERIOD = 1920
 #: a run that reaches the cycle cap without a periodic state reports averages over this many
-#: last waves (fewer if the run was shorter)
+#: last waves (fewer if the run was shorter). Longer windows average out more of a wandering
+#: response but take in more of a slow transient (30 waves put a slowly settling field blade
+#: 14 % off its periodic state)
 AVERAGE_CYCLES = 10
 #: coarse-to-fine start: a run with n >= WARM_START_MIN_N marches the start-up transient on
 #: grids n/4, n/16, ... (none coarser than WARM_START_COARSEST) and starts each finer grid from
@@ -167,7 +170,8 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
           n=DEFAULT_N, steps_per_period=DEFAULT_STEPS, forcing=None, tol=DEFAULT_TOL,
           max_cycles=DEFAULT_MAX_CYCLES, ramp_cycles=1, newton_tol=DEFAULT_NEWTON_TOL,
           max_newton=DEFAULT_MAX_NEWTON, theta0=None, still_water=False, adapt=True,
-          max_seconds=None, bed_gap=0.0, accuracy_control=True, warm_start=True) -> BladeResult:
+          max_seconds=None, bed_gap=0.0, accuracy_control=True, warm_start=True,
+          max_refinements=MAX_REFINEMENTS) -> BladeResult:
     """Solve the Luhar & Nepf (2016) dynamic blade model to a periodic steady state.
 
     Parameters
@@ -214,7 +218,10 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
         No flow at all (free vibration from ``theta0``); the run lasts ``max_cycles`` periods.
     adapt : bool
         On divergence or a failed nonlinear iteration, retry with twice the steps per period
-        (up to three times) before raising :class:`DivergenceError`.
+        (up to ``max_refinements`` times) before raising :class:`DivergenceError`.
+    max_refinements : int
+        Most step doublings after failures (default 3). Table builds use 0: doublings rescue
+        about 0.1 % of the grid points at a fifth of the build time.
     max_seconds : float, optional
         Wall-time guard: a run that would exceed it stops with ``converged = False``.
     accuracy_control : bool
@@ -249,6 +256,10 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
     if steps_per_period < 8:
         raise ValueError(f"steps_per_period = {steps_per_period}: need at least 8")
     require_positive("tol", tol)
+    if isinstance(max_refinements, bool) or int(max_refinements) != max_refinements \
+            or max_refinements < 0:
+        raise ValueError(f"max_refinements = {max_refinements!r}: need a whole number >= 0")
+    max_refinements = int(max_refinements)
     forcing = _check_forcing(forcing)
     cd, cm, cf = resolve_coefficients(KC, CD, CM, CF)
     if theta0 is None:
@@ -304,7 +315,7 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
             control = False
             accuracy_fallback = True
             continue
-        if failed and adapt and refinements < MAX_REFINEMENTS:
+        if failed and adapt and refinements < max_refinements:
             steps *= 2
             refinements += 1
             continue
@@ -315,7 +326,7 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
                K.THROUGH_BED: "let the blade pass through the bed (the tip drove into it "
                               "faster than the bed contact could stop it)"}[status]
         t_fail = fail_step * 2 * math.pi / steps
-        if adapt and refinements >= MAX_REFINEMENTS:
+        if adapt and refinements >= max_refinements:
             hint = ("hint: the step was already refined; this usually is a very flexible blade "
                     "laid over by a large excursion whose tip hooks into the bed or which folds "
                     "into a loop, events the model has no contact physics for, and there more "

@@ -3,10 +3,13 @@ store (netCDF), resume, and look up.
 
 A table fixes ``S``, ``rho_ratio``, the coefficient models and the solver resolution (all stored
 as attributes) and spans logarithmic axes of the four groups that matter most. Lookups interpolate
-``log(l_e/l)`` multilinearly in ``(log Ca, log B, log L, log KC)``: the paper's asymptotes are
-power laws (``l_e/l ~ (Ca L)^(-1/4)``, ``~ Ca^(-1/3)``, ``-> 1``), which are straight lines in
-log-log, so log-space interpolation is exact on them and its error is confined to the
-transitions between regimes. Beyond the table, those power laws are continued from the edge.
+``log(l_e/l)`` over ``(log Ca, log B, log L, log KC)``, cubic Hermite with modified Akima slopes
+along the first three and linear along KC (whose coefficient kinks sit on nodes): the paper's
+asymptotes are power laws (``l_e/l ~ (Ca L)^(-1/4)``, ``~ Ca^(-1/3)``, ``-> 1``), which are
+straight lines in log-log, so log-space interpolation is exact on them and its error is confined
+to the transitions between regimes. Beyond the table, those power laws are continued from the
+edge. Points where the solver failed are filled from the solved points around them
+(:mod:`blade._inpaint`) and flagged.
 """
 from __future__ import annotations
 
@@ -21,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _lookup_kernel as LK
+from ._inpaint import ca_slope, inpaint
 from ._io import atomic_path, write_netcdf, write_text
 from .model import dimensionless_groups, RHO_FRESHWATER, GRAVITY
 
@@ -55,11 +59,11 @@ def default_axis(name):
     if name == "B":
         return [1e-3, 1e-2, 1e-1] + list(np.geomspace(1.0, 300.0, 9))
     if name == "L":
-        return list(np.geomspace(0.1, 1.0, 5)[:-1]) + list(np.geomspace(1.0, 100.0, 11))
+        return list(np.geomspace(0.1, 100.0, 19))
     if name == "KC":
         up, down, floor = kc_kinks()
         return (list(np.geomspace(3.0, up, 5)) + list(np.geomspace(up, down, 5)[1:])
-                + [float(np.sqrt(down * floor)), floor, 1000.0])
+                + [float(np.sqrt(down * floor)), floor, float(np.sqrt(floor * 1000.0)), 1000.0])
     raise ValueError(f"no default axis {name!r}")
 
 
@@ -69,7 +73,8 @@ class TableSpec:
 
     # default axes (docs/tables.md, "Grid"): chosen from 1-D interpolation-error scans per axis.
     # Ca 6 per decade; B dense where buoyancy matters (1-300), sparse below 1 where it does not;
-    # L 4 per decade below 1, 5 above; KC with nodes on the kinks of the coefficient laws.
+    # L 6 per decade (the largest 1-D error at the 1.4 grid); KC with nodes on the kinks of the
+    # coefficient laws.
     Ca: list = field(default_factory=lambda: list(np.geomspace(1e-2, 1e5, 43)))
     B: list = field(default_factory=lambda: default_axis("B"))
     L: list = field(default_factory=lambda: default_axis("L"))
@@ -86,6 +91,9 @@ class TableSpec:
     #: single-solve default). Off for the shipped table (built before it existed); on makes the
     #: large-Ca entries accurate at several times the build cost (docs/tables.md).
     accuracy_control: bool = False
+    #: step doublings after a failure (the single-solve default is 3). In a sample of 800 grid
+    #: points they rescued 1, at a fifth of the build time (a failure costs 1 + 2 + 4 + 8 runs)
+    max_refinements: int = 0
     chunk: int = 256
 
     def __post_init__(self):
@@ -126,7 +134,8 @@ def _solve_point(Ca, B, L, KC, spec: dict):
             r = solve(Ca, B, KC, L, spec["S"], spec["rho_ratio"], CM=spec["CM"], CF=spec["CF"],
                       n=spec["n"], steps_per_period=spec["steps_per_period"], tol=spec["tol"],
                       max_cycles=spec["max_cycles"],
-                      accuracy_control=spec.get("accuracy_control", False))
+                      accuracy_control=spec.get("accuracy_control", False),
+                      max_refinements=spec.get("max_refinements", 3))
         s = r.summary
         status = 0 if s["converged"] else 1
         return (s["le_rms"], s["le_max"], s["le_dissipation"], s["tip_excursion"], status,
@@ -297,6 +306,11 @@ def _assemble(spec: TableSpec, pts, done):
     vals = np.full((len(pts), 6), np.nan)
     for idx, v in done.values():
         vals[idx] = v
+    # a non-periodic run whose mean power over its last waves is negative (its stored energy
+    # drifting, at low KC) has no usable effective length: count it as failed
+    unusable = np.any(vals[:, :3] <= 0.0, axis=1) & (vals[:, 4] == 1)
+    vals[unusable, :4] = np.nan
+    vals[unusable, 4] = 2
     shape = spec.shape
     dims = ("Ca", "B", "L", "KC")
     names = {
@@ -308,8 +322,8 @@ def _assemble(spec: TableSpec, pts, done):
     grid = {k: vals[:, i].reshape(shape).copy() for i, k in enumerate(VARIABLES)}
     filled = _fill_failed(grid, spec)
     data = {k: (dims, grid[k], {"units": "1", "long_name": names[k]}) for k in VARIABLES}
-    data["filled"] = (dims, filled, {"long_name": "solver failed here; value continued from the "
-                                                  "nearest smaller Ca with the paper's scaling"})
+    data["filled"] = (dims, filled, {"long_name": "solver failed here; value filled from the "
+                                                  "solved points around it (Laplace fill)"})
     data["status"] = (dims, vals[:, 4].reshape(shape).astype("int8"),
                       {"long_name": "solver outcome", "flag_values": "0 1 2",
                        "flag_meanings": "converged cycle_cap solver_error"})
@@ -331,8 +345,10 @@ def _assemble(spec: TableSpec, pts, done):
         "n": spec.n, "steps_per_period": spec.steps_per_period, "tol": spec.tol,
         "max_cycles": spec.max_cycles, "solver_version": SOLVER_VERSION,
         "accuracy_control": int(spec.accuracy_control),
+        "max_refinements": int(spec.max_refinements),
         "fingerprint": spec.fingerprint(),
-        "interpolation": "multilinear in log(le) over log(Ca), log(B), log(L), log(KC)",
+        "interpolation": "in log(le): cubic Hermite (modified Akima slopes) over log(Ca), "
+                         "log(B), log(L); linear over log(KC)",
         "reference": "Luhar & Nepf (2016) J. Fluids Struct. 61, 20-41",
     }
     return xr.Dataset(data, coords=coords, attrs=attrs)
@@ -341,27 +357,23 @@ def _assemble(spec: TableSpec, pts, done):
 def _fill_failed(grid, spec):
     """Fill points where the solver failed (NaN) so that lookups stay defined.
 
-    Each failed point continues from the nearest successful smaller Ca at the same (B, L, KC)
-    with l_e/l ~ Ca^p, p blended from -1/3 (L <= 0.1) to -1/4 (L >= 1) exactly as the lookup
-    extrapolates beyond Ca_max. Returns the mask of filled points.
+    The effective lengths are filled in log space, the tip excursion as it is, by the weighted
+    Laplace equation over the grid (:mod:`blade._inpaint`): a hole takes the values the solved
+    points around it imply along all four axes, mostly along Ca, and beyond ``Ca_max`` the
+    paper's scaling sets the slope. Returns the mask of filled points.
     """
-    ca = np.asarray(spec.Ca)
+    axes = [np.log(np.asarray(getattr(spec, c), dtype=float)) for c in ("Ca", "B", "L", "KC")]
     mask = ~np.isfinite(grid["le_dissipation"])
-    for il, Lv in enumerate(spec.L):
-        p = -1.0 / 3.0 + min(1.0, max(0.0, math.log10(Lv) + 1.0)) / 12.0
-        for ib in range(len(spec.B)):
-            for ik in range(len(spec.KC)):
-                for var in VARIABLES:
-                    col = grid[var][:, ib, il, ik]
-                    last = None
-                    for i in range(len(ca)):
-                        if not mask[i, ib, il, ik]:
-                            last = i
-                        elif last is not None:
-                            expo = 0.0 if var == "tip_excursion" else p
-                            col[i] = col[last] * (ca[i] / ca[last]) ** expo
-                        else:
-                            col[i] = 0.0 if var == "tip_excursion" else 1.0
+    for var in VARIABLES:
+        mask |= ~np.isfinite(grid[var])
+    slope = np.array([ca_slope(Lv) for Lv in spec.L])
+    for var in VARIABLES:
+        if var == "tip_excursion":
+            grid[var] = inpaint(grid[var], mask, axes)
+        else:
+            # only the holes change: exp(log(v)) would move the solved values by an ulp
+            logs = inpaint(np.log(np.where(mask, 1.0, grid[var])), mask, axes, top_slope=slope)
+            grid[var] = np.where(mask, np.exp(logs), grid[var])
     return mask
 
 
@@ -408,8 +420,26 @@ def default():
     return _DEFAULT
 
 
+def node_slopes(values, x, axis):
+    """Node slopes of ``values`` along ``axis`` (coordinates ``x``) for Hermite interpolation.
+
+    The modified Akima slopes (Akima 1970; "makima", as in ``scipy.interpolate``): a weighted
+    mean of the neighbouring secant slopes that follows smooth data to third order, reproduces a
+    straight line exactly, and does not overshoot where the data have a kink or a flat stretch
+    (a cubic spline through the same nodes rings by several percent at the coefficient kinks).
+    Axes with two nodes get the secant.
+    """
+    from scipy.interpolate import Akima1DInterpolator
+
+    if x.size < 3:
+        d = np.diff(values, axis=axis) / np.diff(x)[0]
+        return np.concatenate([d, d], axis=axis)
+    return Akima1DInterpolator(x, values, axis=axis, method="makima").derivative()(x)
+
+
 class _Prepared:
-    """Log axes and log values of one table variable, ready for the kernel."""
+    """Log axes, log values and their node slopes (``coef``, see
+    ``_lookup_kernel.interpolate``) of one table variable, ready for the kernel."""
 
     def __init__(self, ds, var):
         self.axes = [np.log(np.asarray(ds[c].values, dtype=float)) for c in ("Ca", "B", "L", "KC")]
@@ -418,7 +448,15 @@ class _Prepared:
             bad = int(np.sum(~np.isfinite(v) | (v <= 0)))
             raise ValueError(f"table variable {var} has {bad} non-positive or NaN entries; "
                              "rebuild the table (failed points cannot be interpolated)")
-        self.logv = np.ascontiguousarray(np.log(v))
+        logv = np.log(v)
+        coef = np.empty((8,) + logv.shape)
+        for q in range(8):
+            c = logv
+            for axis in range(3):
+                if q >> axis & 1:
+                    c = node_slopes(c, self.axes[axis], axis)
+            coef[q] = c
+        self.coef = coef
         if "filled" in ds:
             self.filled = np.ascontiguousarray(
                 ds["filled"].transpose("Ca", "B", "L", "KC").values.astype(np.bool_))
@@ -498,7 +536,7 @@ def effective_length(Ca, B, L, KC, kind="dissipation", table=None, method="table
         logb = np.log(np.maximum(b, 1e-300))
         out = np.empty(ca.size)
         fl = np.empty(ca.size, dtype=np.int64)
-        LK.interpolate(np.log(ca), logb, np.log(l_), np.log(kc), *prep.axes, prep.logv,
+        LK.interpolate(np.log(ca), logb, np.log(l_), np.log(kc), *prep.axes, prep.coef,
                        prep.filled, out, fl)
         np.exp(out, out=out)
         flags = fl != 0
@@ -506,8 +544,9 @@ def effective_length(Ca, B, L, KC, kind="dissipation", table=None, method="table
             outside = int(np.count_nonzero(fl & ~LK.FLAG_FILLED))
             filled = int(np.count_nonzero(fl & LK.FLAG_FILLED))
             warnings.warn(f"of {flags.size} effective-length lookups, {outside} lie outside the "
-                          f"table and {filled} in cells where the solver failed; both use the "
-                          "paper's scaling laws continued from solved points (see the mask)",
+                          f"table (the paper's scaling laws continue from the edge) and "
+                          f"{filled} in cells where the solver failed (values filled from the "
+                          "solved points around them); see the mask",
                           ExtrapolationWarning, stacklevel=2)
     else:
         raise ValueError(f"method = {method!r}: choose 'table' or 'direct'")
@@ -673,7 +712,8 @@ def check_accuracy(points=200, seed=1, kind="dissipation", table=None):
                           CF=ds.attrs["CF"], n=int(ds.attrs["n"]),
                           steps_per_period=int(ds.attrs["steps_per_period"]),
                           tol=float(ds.attrs["tol"]), max_cycles=int(ds.attrs["max_cycles"]),
-                          accuracy_control=bool(ds.attrs.get("accuracy_control", 0)))
+                          accuracy_control=bool(ds.attrs.get("accuracy_control", 0)),
+                          max_refinements=int(ds.attrs.get("max_refinements", 3)))
         except SolverError:
             failed += 1
             continue

@@ -131,10 +131,11 @@ def _check_divergence(info):
 
 
 def test_divergence_on_a_far_too_coarse_time_step():
-    """A very flexible blade (Ca = 1e5) with 8 steps per period and no automatic refinement:
-    the nonlinear iteration cannot follow the first flow reversal (fails at t ~ 0.9 periods)."""
+    """A very flexible blade (Ca = 1e5) laid over by an excursion as long as itself (L = 1),
+    8 steps per period and no automatic refinement: the nonlinear iteration cannot follow the
+    first flow reversal (fails at t ~ 0.7 periods)."""
     with pytest.raises(DivergenceError) as info:
-        blade.solve(1e5, 0.0, 20.0, 3.0, n=32, steps_per_period=8, adapt=False)
+        blade.solve(1e5, 0.0, 20.0, 1.0, n=32, steps_per_period=8, adapt=False)
     _check_divergence(info)
 
 

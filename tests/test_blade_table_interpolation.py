@@ -1,0 +1,113 @@
+"""The table lookup's interpolation and the fill of failed points, on synthetic tables with
+known answers (no solver runs)."""
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from blade import table as T
+from blade._inpaint import ca_slope, inpaint
+
+AXES = {"Ca": np.geomspace(1e-2, 1e4, 19), "B": np.geomspace(1e-2, 1e2, 9),
+        "L": np.geomspace(0.1, 100, 13), "KC": np.array([3.0, 6.0, 9.3, 20.0, 60.0, 300.0])}
+
+
+def _table(values, filled=None):
+    dims = ("Ca", "B", "L", "KC")
+    data = {v: (dims, values) for v in T.VARIABLES}
+    if filled is not None:
+        data["filled"] = (dims, filled)
+    return xr.Dataset(data, coords=AXES, attrs={"S": 0.03, "rho_ratio": 0.9})
+
+
+def _grid(f):
+    g = np.meshgrid(*(AXES[c] for c in ("Ca", "B", "L", "KC")), indexing="ij")
+    return f(*g)
+
+
+def _random_inside(n, seed=3):
+    rng = np.random.default_rng(seed)
+    return [np.exp(rng.uniform(np.log(AXES[c][0]), np.log(AXES[c][-1]), n))
+            for c in ("Ca", "B", "L", "KC")]
+
+
+def power_law(Ca, B, L, KC):
+    return 0.8 * Ca ** -0.25 * L ** -0.25 * B ** 0.1 * KC ** 0.05
+
+
+def test_a_power_law_is_reproduced_exactly():
+    """Straight lines in log-log (the paper's asymptotes) are exact for the Hermite part (Akima
+    slopes of a line are the line's slope) and for the linear KC part."""
+    ds = _table(_grid(power_law))
+    pts = _random_inside(500)
+    got = T.effective_length(*pts, table=ds, warn=False)
+    np.testing.assert_allclose(got, power_law(*pts), rtol=1e-12)
+
+
+def test_nodes_are_returned_exactly_and_smooth_data_is_cubic_accurate():
+    """At nodes the stored value; between them, on smooth curved data in log space, an error far
+    below the multilinear one (cubic along Ca, B, L)."""
+    def curved(Ca, B, L, KC):
+        x = np.log(Ca)
+        return np.exp(-0.3 * x + 0.8 * np.sin(0.4 * x) + 0.3 * np.cos(0.5 * np.log(L))
+                      + 0.1 * np.log(B) ** 2 / 10)
+    ds = _table(_grid(curved))
+    i = (3, 4, 5, 2)
+    node = [np.array([AXES[c][k]]) for c, k in zip(("Ca", "B", "L", "KC"), i)]
+    assert T.effective_length(*node, table=ds, warn=False)[0] == pytest.approx(
+        float(ds.le_dissipation.values[i]), rel=1e-13)
+    from scipy.interpolate import RegularGridInterpolator
+    pts = _random_inside(400, seed=5)
+    err = np.abs(T.effective_length(*pts, table=ds, warn=False) / curved(*pts) - 1)
+    lin = RegularGridInterpolator([np.log(AXES[c]) for c in ("Ca", "B", "L", "KC")],
+                                  np.log(ds.le_dissipation.values))
+    err_lin = np.abs(np.exp(lin(np.log(np.stack(pts, axis=1)))) / curved(*pts) - 1)
+    # multilinear in log space: 1.2e-2 worst, 3.4e-3 median; Hermite: 2.7e-3, 5.9e-4
+    assert err.max() < 0.3 * err_lin.max() and np.median(err) < 0.25 * np.median(err_lin)
+
+
+def test_no_overshoot_at_a_step():
+    """A step along Ca (a jump between periodic states) stays within the data: the modified
+    Akima slopes are flat next to a flat stretch, where a spline would ring."""
+    def step(Ca, B, L, KC):
+        return np.where(Ca < 1.0, 0.9, 0.3) + 0 * B
+    ds = _table(_grid(step))
+    Ca = np.geomspace(1e-2, 1e4, 2001)
+    got = T.effective_length(Ca, 1.0, 1.0, 20.0, table=ds, warn=False)
+    assert got.max() <= 0.9 * (1 + 1e-12) and got.min() >= 0.3 * (1 - 1e-12)
+
+
+def test_the_fill_bridges_holes_with_a_power_law_and_continues_beyond_ca_max():
+    """Holes inside the grid of a log-log straight line are filled exactly (the discrete
+    Laplace equation holds for a line along every axis); a hole at Ca_max is continued with the
+    extrapolation's slope, exact when the data follow that slope."""
+    axes = [np.log(AXES[c]) for c in ("Ca", "B", "L", "KC")]
+    slope = np.full(AXES["L"].size, -0.25)
+    logv = np.log(0.7) - 0.25 * axes[0][:, None, None, None] \
+        + 0.1 * axes[1][None, :, None, None] + 0.05 * axes[3][None, None, None, :] \
+        + 0 * axes[2][None, None, :, None]
+    mask = np.zeros(logv.shape, dtype=bool)
+    rng = np.random.default_rng(2)
+    mask[rng.integers(1, 18, 60), rng.integers(1, 8, 60), rng.integers(1, 12, 60),
+         rng.integers(1, 5, 60)] = True
+    mask[8:12, 3:5, 4:7, 2:4] = True      # a block with no solved point inside
+    mask[-2:, 2, 6, 3] = True             # the last two Ca nodes of one column
+    holes = np.where(mask, np.nan, logv)
+    filled = inpaint(holes, mask, axes, top_slope=slope)
+    np.testing.assert_allclose(filled[mask], logv[mask], atol=1e-5)
+    assert np.array_equal(filled[~mask], logv[~mask])
+
+
+def test_the_fill_without_any_solved_neighbour_stays_finite():
+    """A table whose every point failed still gets finite values (the fallback), never NaN."""
+    mask = np.ones((4, 3, 3, 2), dtype=bool)
+    axes = [np.log(np.geomspace(1, 10, k)) for k in mask.shape]
+    out = inpaint(np.full(mask.shape, np.nan), mask, axes)
+    assert np.all(np.isfinite(out)) and np.allclose(out, 0.0, atol=1e-6)
+
+
+def test_ca_slope_blends_the_paper_asymptotes():
+    assert ca_slope(0.05) == pytest.approx(-1 / 3)
+    assert ca_slope(10.0) == pytest.approx(-1 / 4)
+    assert ca_slope(math.sqrt(0.1)) == pytest.approx(-1 / 3 + 0.5 / 12)
