@@ -19,9 +19,9 @@ def test_field_blade_is_refined_to_the_converged_answer():
         coarse = blade.solve(**FIELD, n=128, accuracy_control=False).summary
         ref = blade.solve(**FIELD, n=128, steps_per_period=1920, accuracy_control=False,
                            max_cycles=200).summary
-        # the cap is raised: this blade settles slowly (67-81 waves at 960 steps, depending on
-        # round-off -- the test is about the step control, not the cap)
-        auto = blade.solve(**FIELD, n=128, max_cycles=200).summary
+        # this blade settles slowly: 67-81 waves at 960 steps, depending on round-off (inside
+        # the default cap of 150)
+        auto = blade.solve(**FIELD, n=128).summary
     assert coarse["predictor_error"] > 0.1            # the indicator sees the problem
     assert abs(coarse["le_dissipation"] / ref["le_dissipation"] - 1) > 0.05
     assert auto["steps_per_period"] >= 480 and auto["accuracy_refinements"] >= 1

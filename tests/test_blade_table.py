@@ -109,18 +109,19 @@ def test_lookup_rejects_bad_input():
 
 def test_shipped_table_accuracy_on_a_small_random_sample():
     """Interpolation error against direct solves at the table's own settings (the 300- and
-    800-point figures are in docs/tables.md, from benchmarks/table_accuracy.py).
+    1000-point figures are in docs/tables.md, from benchmarks/table_accuracy.py).
 
-    The median meets the issue's target (<= 1 %; 0.3 % at 300 points). The 95th percentile over
-    all solved points does NOT meet its 3 % target at 300 points (5.0 %: cells next to solver
-    failures, nearby multiple periodic states, low KC); on this 40-point sample the clean cells
-    give 2.1 % and all points 2.7 %. The bounds guard that level with a margin for the sample.
+    On the 300-point sample the median is 0.11 % and the 95th percentile 2.1 % (target <= 1 %
+    and <= 3 %); pooled over 2179 points of four samples, 0.13 % and 2.93 %. On this 40-point
+    sample the 31 clean cells give a p95 of 0.97 %; one point next to a solver failure puts the
+    p95 of all 32 solved points at 4.2 %, which is why that one is not asserted on so small a
+    sample.
     """
     r = T.check_accuracy(points=40, seed=7)
     clean = r["clean"]
     assert clean.size >= 25
     assert np.median(clean) <= 0.01
-    assert np.percentile(clean, 95) <= 0.04
+    assert np.percentile(clean, 95) <= 0.03
     assert np.median(r["errors"]) <= 0.01
     rec = r["records"]
     assert len(rec) == r["errors"].size and all(np.isfinite(x["direct"]) for x in rec)
