@@ -9,9 +9,10 @@ where the paper's scaling ``l_e/l ~ Ca^p`` sets the slope, exactly as the lookup
 
 Along Ca the weight is ``CA_WEIGHT`` times that of the other axes: l_e/l follows power laws in
 Ca over decades, while along B, L and KC it has kinks (the coefficient laws) and regime changes
-that a fill should not carry across. (With the shipped table and the 300-point accuracy sample,
-weights 8-32 give p95 errors of 2.9-3.1 %, weight 1 gives 3.4 %, continuing along Ca from
-below only -- the previous fill -- 3.8 %.)
+that a fill should not carry across. (On the solver-1.4 table with the Hermite lookup and the
+300-point accuracy sample the weight was chosen on, weights 8-32 gave p95 errors of 2.9-3.1 %,
+weight 1 3.4 %, and continuing along Ca from below only -- the previous fill -- 3.8 %; on fresh
+samples the gain is smaller, docs/tables.md.)
 """
 from __future__ import annotations
 
@@ -79,8 +80,9 @@ def inpaint(values, mask, axes, top_slope=None, fallback=None, weights=None):
         if size < 2:
             continue
         i = pts[:, ax]
-        # half spacings around each node, in units of the mean spacing (so axes of different
-        # spacings weigh alike per node); beyond an edge a mirror node
+        # node spacings in units of the axis' mean spacing (so axes of different spacings
+        # weigh alike per node); each link conducts weight / spacing. Beyond an edge there is
+        # no link (a mirror), except the ghost node beyond Ca_max below
         gaps = np.diff(x) / np.mean(np.diff(x))
         for side in (-1, 1):
             j = i + side

@@ -71,8 +71,9 @@ BED_INV_DEPTH = 1.0e2
 #: a blade more than this (over l) below the bed has tunnelled through it: reported, not used
 BED_TOLERANCE = 0.05
 #: damping of the bed contact per unit approach speed (in U_w): the Hunt-Crossley factor
-#: 1 + BED_DAMPING v multiplies the penalty while the blade moves into the bed; 8 makes an
-#: impact at the wave velocity nearly fully inelastic (restitution ~ 0)
+#: 1 + BED_DAMPING v multiplies the penalty while the blade moves into the bed. Their relation
+#: BED_DAMPING = 3 (1 - e) / (2 v_i) gives restitution e = 0 at v_i = 0.19 U_w; faster impacts
+#: are over-damped, i.e. fully inelastic too (sediment and other blades do not bounce a tip back)
 BED_DAMPING = 8.0
 
 
