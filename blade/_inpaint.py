@@ -20,6 +20,8 @@ import math
 
 import numpy as np
 
+from . import _lookup_kernel as LK
+
 #: weight of the Ca axis in the fill's Laplacian, relative to B, L and KC
 CA_WEIGHT = 16.0
 #: pull of each filled value towards its fallback (keeps isolated holes defined)
@@ -27,9 +29,9 @@ FALLBACK_WEIGHT = 1e-6
 
 
 def ca_slope(L):
-    """d log(le) / d log(Ca) beyond Ca_max: -1/3 for L <= 0.1, -1/4 for L >= 1, linear in
-    log10 L between (the paper's asymptotes, as in the lookup kernel)."""
-    return -1.0 / 3.0 + min(1.0, max(0.0, math.log10(L) + 1.0)) / 12.0
+    """d log(le) / d log(Ca) beyond Ca_max at blade length over excursion ``L``: the slope the
+    lookup extrapolates with (``_lookup_kernel.ca_slope``)."""
+    return float(LK.ca_slope(math.log(L)))
 
 
 def inpaint(values, mask, axes, top_slope=None, fallback=None, weights=None):

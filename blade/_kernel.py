@@ -205,13 +205,13 @@ def _evaluate(N, h, theta, a, hvr, hvi, har, hai, cth, sth, xr, xi, vr, vi, accr
             # inelastic, as on sediment, instead of bouncing the tip back into a whip
             kp = kbed * pen * BED_INV_DEPTH
             vin = -L * vi[k]
+            damp = 1.0
+            ddamp = 0.0   # pen x d(damp)/d(penetration), through the velocity (BDF: dv/dz = a)
             if vin > 0.0:
-                damp = 1.0 + BED_DAMPING * vin
-                fi[k] += kp * pen * damp
-                Kb[k] = kp * (2.0 * damp + pen * BED_DAMPING * L * a)
-            else:
-                fi[k] += kp * pen
-                Kb[k] = 2.0 * kp
+                damp += BED_DAMPING * vin
+                ddamp = pen * BED_DAMPING * L * a
+            fi[k] += kp * pen * damp
+            Kb[k] = kp * (2.0 * damp + ddamp)
         else:
             Kb[k] = 0.0
         nur[k] = n

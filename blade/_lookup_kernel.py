@@ -35,6 +35,14 @@ def _locate(axis, v):
 
 
 @njit(cache=True)
+def ca_slope(log_l):
+    """d log(le) / d log(Ca) beyond Ca_max at log L = ``log_l``: -1/3 for L <= 0.1 (large
+    excursion, quasi-steady), -1/4 for L >= 1 (le ~ (Ca L)^(-1/4)), linear in log L between."""
+    blend = min(1.0, max(0.0, log_l / math.log(10.0) + 1.0))
+    return -1.0 / 3.0 + blend * (1.0 / 12.0)
+
+
+@njit(cache=True)
 def _hermite(t, h):
     """Cubic Hermite weights on a cell of width h at local coordinate t in [0, 1]:
     (value at lower node, slope at lower node, value at upper node, slope at upper node)."""
@@ -96,10 +104,7 @@ def interpolate(lca, lb, ll, lkc, ax_ca, ax_b, ax_l, ax_kc, coef, filled, out, f
         if oi:
             f |= FLAG_CA
             if lca[p] > ax_ca[ax_ca.size - 1]:
-                l10 = ll[p] / math.log(10.0)
-                blend = min(1.0, max(0.0, l10 + 1.0))
-                slope = -1.0 / 3.0 + blend * (1.0 / 12.0)
-                acc += slope * (lca[p] - ax_ca[ax_ca.size - 1])
+                acc += ca_slope(ll[p]) * (lca[p] - ax_ca[ax_ca.size - 1])
         if ok:
             f |= FLAG_L
             if ll[p] > ax_l[ax_l.size - 1]:

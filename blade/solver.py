@@ -302,7 +302,7 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
             continue
         if status == K.TOO_COARSE:
             # the indicator scales about like dt at such events: jump straight to enough steps
-            err = float(out[10][max(cycles - 1, 0), 3])
+            err = float(out[10][max(cycles - 1, 0), K.CYC_PRED])
             factor = 2 ** max(1, math.ceil(math.log2(err / PREDICTOR_LIMIT)))
             steps = min(steps * factor, MAX_STEPS_PER_PERIOD)
             accuracy_refinements += 1
@@ -520,7 +520,7 @@ def _result(out, params, forcing, n, steps, refinements, seconds, status, still_
         "newton_iterations_mean": float(newton_total) / max(1, fail_step),
         "newton_iterations_max": int(newton_max),
         "substeps": int(substeps),
-        "predictor_error": float(cyc[max(min(cycles, cyc.shape[0]) - 1, 0), 3]),
+        "predictor_error": float(cyc[max(ncyc - 1, 0), K.CYC_PRED]),
     }
     if still_water:
         for k in ("le_rms", "le_max", "le_dissipation", "le_drag_dissipation"):

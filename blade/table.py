@@ -125,17 +125,28 @@ class TableSpec:
         return np.stack([a.ravel() for a in g], axis=1)
 
 
+def _solve_with_table_settings(Ca, B, L, KC, settings):
+    """``blade.solve`` at one point with a table's fixed inputs: ``settings`` is a TableSpec as
+    a dict (a build) or a table's attributes (checking a built table against direct solves).
+    Entries missing from older tables take the solver defaults of the time."""
+    from .solver import solve
+    cm = settings.get("CM")
+    return solve(Ca, B, KC, L, settings["S"], settings["rho_ratio"],
+                 CM=None if cm is None or isinstance(cm, str) else float(cm),  # "KC law"
+                 CF=settings["CF"], n=int(settings["n"]),
+                 steps_per_period=int(settings["steps_per_period"]), tol=float(settings["tol"]),
+                 max_cycles=int(settings["max_cycles"]),
+                 accuracy_control=bool(settings.get("accuracy_control", False)),
+                 max_refinements=int(settings.get("max_refinements", 3)))
+
+
 def _solve_point(Ca, B, L, KC, spec: dict):
     """One table entry; never raises: failures become NaN with a status code."""
-    from .solver import solve, SolverError
+    from .solver import SolverError
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
-            r = solve(Ca, B, KC, L, spec["S"], spec["rho_ratio"], CM=spec["CM"], CF=spec["CF"],
-                      n=spec["n"], steps_per_period=spec["steps_per_period"], tol=spec["tol"],
-                      max_cycles=spec["max_cycles"],
-                      accuracy_control=spec.get("accuracy_control", False),
-                      max_refinements=spec.get("max_refinements", 3))
+            r = _solve_with_table_settings(Ca, B, L, KC, spec)
         s = r.summary
         status = 0 if s["converged"] else 1
         return (s["le_rms"], s["le_max"], s["le_dissipation"], s["tip_excursion"], status,
@@ -175,9 +186,8 @@ class _PartialStore:
                     f"chunk {self.spec.chunk}); delete it or rebuild with the same settings")
         else:
             self.dir.mkdir(parents=True)
-            write_text(manifest, json.dumps({"fingerprint": self.fp,
-                                                     "chunk": self.spec.chunk,
-                                                     "spec": asdict(self.spec)}))
+            write_text(manifest, json.dumps({"fingerprint": self.fp, "chunk": self.spec.chunk,
+                                             "spec": asdict(self.spec)}))
 
     def load(self, nchunks):
         """Finished chunks {id: (idx, vals)}; corrupt or foreign chunk files are reported and
@@ -363,9 +373,7 @@ def _fill_failed(grid, spec):
     paper's scaling sets the slope. Returns the mask of filled points.
     """
     axes = [np.log(np.asarray(getattr(spec, c), dtype=float)) for c in ("Ca", "B", "L", "KC")]
-    mask = ~np.isfinite(grid["le_dissipation"])
-    for var in VARIABLES:
-        mask |= ~np.isfinite(grid[var])
+    mask = np.any([~np.isfinite(grid[var]) for var in VARIABLES], axis=0)
     slope = np.array([ca_slope(Lv) for Lv in spec.L])
     for var in VARIABLES:
         if var == "tip_excursion":
@@ -687,14 +695,14 @@ def check_accuracy(points=200, seed=1, kind="dissipation", table=None):
     """Interpolation error of a table against direct solves at random points inside it.
 
     Points are drawn log-uniformly inside the axes and solved with the table's own fixed inputs
-    (S, rho_ratio, C_F, resolution), so the errors measure the interpolation alone. Returns a
+    (S, rho_ratio, C_M, C_F, resolution), so the errors measure the interpolation alone. Returns a
     dict: ``errors`` (relative, all solved points), ``clean`` (points whose 16 surrounding cells
     were all solved, not filled), ``failed`` (direct solves that raised), and ``records`` (one
     dict per solved point: its groups, ``table`` and ``direct`` values, ``error``, ``clean``,
     ``converged`` -- False where the direct solve hit the cycle cap, so that its value is not a
     periodic state -- and ``period_multiple``).
     """
-    from .solver import solve, SolverError
+    from .solver import SolverError
     ds = default() if table is None else table
     rng = np.random.default_rng(seed)
     pts = {c: np.exp(rng.uniform(np.log(ds[c].values.min()), np.log(ds[c].values.max()), points))
@@ -708,12 +716,7 @@ def check_accuracy(points=200, seed=1, kind="dissipation", table=None):
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
-                r = solve(p["Ca"], p["B"], p["KC"], p["L"], ds.attrs["S"], ds.attrs["rho_ratio"],
-                          CF=ds.attrs["CF"], n=int(ds.attrs["n"]),
-                          steps_per_period=int(ds.attrs["steps_per_period"]),
-                          tol=float(ds.attrs["tol"]), max_cycles=int(ds.attrs["max_cycles"]),
-                          accuracy_control=bool(ds.attrs.get("accuracy_control", 0)),
-                          max_refinements=int(ds.attrs.get("max_refinements", 3)))
+                r = _solve_with_table_settings(p["Ca"], p["B"], p["L"], p["KC"], ds.attrs)
         except SolverError:
             failed += 1
             continue
