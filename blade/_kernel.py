@@ -148,7 +148,7 @@ def _positions(theta, N, h, xr, xi, cth, sth):
 def _evaluate(N, h, theta, a, hvr, hvi, har, hai, cth, sth, xr, xi, vr, vi, accr, acci,
               t, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin, ramp, dramp,
               cD, cF, cAM, cFK, mI, B, L,
-              fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di, nar, utr, zbed, kbed, Kb):
+              fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di, nar, utr, zbed, kbed, Kb, hth, amr):
     """Everything a state of the angles implies, in one pass from the base: positions (as
     ``_positions``), velocities and accelerations (``v = a x + hv``, ``acc = a^2 x + ha`` with the
     BDF history), and the external force density f (complex) per segment, plus the normal and
@@ -180,12 +180,16 @@ def _evaluate(N, h, theta, a, hvr, hvi, har, hai, cth, sth, xr, xi, vr, vi, accr
         tg = urr * s + uri * c
         atr = ut - L * accr[k]
         ati = wt - L * acci[k]
-        na = atr * c - ati * s
+        # added mass on the rate of change of the normal relative velocity,
+        # d(u_r.n)/dt = (du_r/dt).n - theta_t (u_r.t) (amr = 1), or on the normal projection of
+        # the relative acceleration as the paper writes it (amr = 0); see docs/numerics.md
+        tht = a * theta[k] + hth[k]
+        na = atr * c - ati * s - amr * tht * tg
         ta = atr * s + ati * c
         fn = cD * abs(n) * n + cAM * na
         ft = cF * abs(tg) * tg
         # rotating the segment turns the force and the projections: dn/dtheta = -t, dt/dtheta = n
-        dfn = -2.0 * cD * abs(n) * tg - cAM * ta
+        dfn = -2.0 * cD * abs(n) * tg - cAM * ta - amr * cAM * (a * tg + tht * n)
         dft = 2.0 * cF * abs(tg) * n
         Dr[k] = c * (dfn + ft) + s * (dft - fn)
         Di[k] = -s * (dfn + ft) + c * (dft - fn)
@@ -377,7 +381,7 @@ def _history_bdf1(N, a, xr, xi, vr, vi, hvr, hvi, har, hai):
 def _newton(N, h, ths, a, hvr, hvi, har, hai, t, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin,
             ramp, dramp, cD, cF, cAM, cFK, mI, B, L, zbed, kbed, newton_tol, max_newton,
             xr, xi, cth, sth, vr, vi, accr, acci, fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di,
-            nar, utr, Kb, Gr, Gi, A, Bt, T, R, y, alpha, betar, betai, gamma):
+            nar, utr, Kb, Gr, Gi, A, Bt, T, R, y, alpha, betar, betai, gamma, hth, amr):
     """Quasi-Newton iterations for the angles at the new time level, from the guess in ths.
 
     Returns (code, iterations, Fx, Fz, y1): code 0 converged, 1 not converged, 2 blew up; y1 is
@@ -393,7 +397,7 @@ def _newton(N, h, ths, a, hvr, hvi, har, hai, t, tc, ts, nh, z0, dz, nz, ucos, u
         _evaluate(N, h, ths, a, hvr, hvi, har, hai, cth, sth, xr, xi, vr, vi, accr, acci,
                   t, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin, ramp, dramp,
                   cD, cF, cAM, cFK, mI, B, L,
-                  fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di, nar, utr, zbed, kbed, Kb)
+                  fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di, nar, utr, zbed, kbed, Kb, hth, amr)
         # G = int_s^1 f ds' from the tip (as _tip_cumulative), fused with the residual and the
         # Jacobian diagonals in the same pass
         Fx = 0.0
@@ -445,7 +449,7 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
               Ca, B, KC, L, S, rho_ratio, CD, CM, CF,
               z0, dz, nz, ucos, usin, wcos, wsin, theta_init, still_water, zbed,
               rec, th_hist, xr_hist, xi_hist, ten_hist, cyc_metrics, work_cap,
-              predictor_limit, warm_levels):
+              predictor_limit, warm_levels, amr):
     """Time-march one blade from rest (or from a given moving state) to a periodic state.
 
     Returns (status, cycles, step_of_failure, newton_iterations_total, max_newton_used,
@@ -460,6 +464,8 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
     ``warm_levels`` (4 x N, or 0 x N for a start from rest at ``theta_init``) holds the angles of
     the last four steps of a run on another grid, interpolated to this one: the march then
     continues a moving blade with full BDF2 history at t = 0 (a whole number of periods).
+    ``amr`` selects the added-mass form: 1.0 the rate of change of the normal relative velocity,
+    0.0 the projected relative acceleration of the paper.
     """
     nh = ucos.shape[1] - 1
     h = 1.0 / N
@@ -516,6 +522,7 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
     vsr = np.empty(N)
     vsi = np.empty(N)
     substeps = 0
+    hth = np.zeros(N)
 
     _positions(theta, N, h, xr, xi, cth, sth)
     x1r = xr.copy()   # x^n
@@ -588,6 +595,7 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                 _history_bdf1(N, a, x1r, x1i, v1r, v1i, hvr, hvi, har, hai)
                 for k in range(N):
                     ths[k] = theta[k]
+                    hth[k] = -a * theta[k]
             else:
                 a = 1.5 / dt
                 q = 0.5 / dt
@@ -596,6 +604,7 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                     hvi[k] = (-4.0 * x1i[k] + x0i[k]) * q
                     har[k] = a * hvr[k] + (-4.0 * v1r[k] + v0r[k]) * q
                     hai[k] = a * hvi[k] + (-4.0 * v1i[k] + v0i[k]) * q
+                    hth[k] = (-4.0 * theta[k] + th_old[k]) * q
                 if age == 2:
                     for k in range(N):
                         ths[k] = 2.0 * theta[k] - th_old[k]
@@ -607,7 +616,7 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                 N, h, ths, a, hvr, hvi, har, hai, t, tc, ts, nh, z0, dz, nz, ucos, usin, wcos,
                 wsin, ramp, dramp, cD, cF, cAM, cFK, mI, B, L, zbed, kbed, newton_tol, max_newton,
                 xr, xi, cth, sth, vr, vi, accr, acci, fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di,
-                nar, utr, Kb, Gr, Gi, A, Bt, T, R, y, alpha, betar, betai, gamma)
+                nar, utr, Kb, Gr, Gi, A, Bt, T, R, y, alpha, betar, betai, gamma, hth, amr)
             total_newton += its
             if its > max_used:
                 max_used = its
@@ -622,7 +631,7 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                     N, h, ths, a, hvr, hvi, har, hai, cth, sth, xr, xi, vr, vi, accr, acci,
                     t, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin, ramp, dramp,
                     cD, cF, cAM, cFK, mI, B, L,
-                    fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di, nar, utr, zbed, kbed, Kb)
+                    fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di, nar, utr, zbed, kbed, Kb, hth, amr)
                 for k in range(N):
                     if xi[k] < zbed - BED_TOLERANCE:
                         code = 3  # converged, but through the bed: the step is too long
@@ -650,12 +659,13 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                         _history_bdf1(N, a, xsr, xsi, vsr, vsi, hvr, hvi, har, hai)
                         for k in range(N):
                             ths[k] = thsub[k]
+                            hth[k] = -a * thsub[k]
                         code, its, Fx, Fz, y1s = _newton(
                             N, h, ths, a, hvr, hvi, har, hai, tsub, tc, ts, nh, z0, dz, nz, ucos,
                             usin, wcos, wsin, ramp, dramp, cD, cF, cAM, cFK, mI, B, L, zbed, kbed,
                             newton_tol, max_newton, xr, xi, cth, sth, vr, vi, accr, acci, fr, fi,
                             nur, tur, fhr, fhi, ufr, ufi, Dr, Di, nar, utr, Kb, Gr, Gi, A, Bt, T, R,
-                            y, alpha, betar, betai, gamma)
+                            y, alpha, betar, betai, gamma, hth, amr)
                         total_newton += its
                         if code != 0:
                             good = False
@@ -688,7 +698,7 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                     N, h, ths, a, hvr, hvi, har, hai, cth, sth, xr, xi, vr, vi, accr, acci,
                     t, tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin, ramp, dramp,
                     cD, cF, cAM, cFK, mI, B, L,
-                    fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di, nar, utr, zbed, kbed, Kb)
+                    fr, fi, nur, tur, fhr, fhi, ufr, ufi, Dr, Di, nar, utr, zbed, kbed, Kb, hth, amr)
             # accept the step
             for k in range(N):
                 th_old2[k] = th_old[k]

@@ -20,7 +20,12 @@ from .model import (check_groups, dimensionless_groups, second_moment_of_area, R
 from ._validate import require_positive
 
 SOLVER_VERSION = "1.5"   # 1.2 warm start, subharmonic states; 1.3 cap averages; 1.4 cap means,
-#                           not envelopes; 1.5 damped (inelastic) bed contact
+#                           not envelopes; 1.5 damped (inelastic) bed contact (the added_mass
+#                           option leaves the default, projected form bit-identical)
+
+#: added-mass forms: the factor of the rotation term -theta_t u_t in the kernel
+ADDED_MASS_FORMS = {"rate": 1.0, "projected": 0.0}
+DEFAULT_ADDED_MASS = "projected"   # the paper's form; see solve(added_mass=)
 
 #: defaults for a single solve; chosen from the error-vs-run-time study (docs/performance.md)
 DEFAULT_N = 128
@@ -171,7 +176,7 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
           max_cycles=DEFAULT_MAX_CYCLES, ramp_cycles=1, newton_tol=DEFAULT_NEWTON_TOL,
           max_newton=DEFAULT_MAX_NEWTON, theta0=None, still_water=False, adapt=True,
           max_seconds=None, bed_gap=0.0, accuracy_control=True, warm_start=True,
-          max_refinements=MAX_REFINEMENTS) -> BladeResult:
+          max_refinements=MAX_REFINEMENTS, added_mass=DEFAULT_ADDED_MASS) -> BladeResult:
     """Solve the Luhar & Nepf (2016) dynamic blade model to a periodic steady state.
 
     Parameters
@@ -242,11 +247,30 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
         periods; ``(dropped)`` marks a run whose state was not used) and ``coarse_cycles``;
         ``cycles`` counts the final fine-grid run only.
 
+    added_mass : {"projected", "rate"}
+        Form of the added-mass force, ``(pi/4) rho C_M b^2`` times
+        ``"projected"`` (default): the normal projection of the relative acceleration,
+        ``Re(du_r/dt e^{i theta})``, as Luhar & Nepf (2016) write it;
+        ``"rate"``: the rate of change of the blade-normal relative velocity,
+        ``d/dt Re(u_r e^{i theta})``, i.e. the change of the normal momentum of the water that
+        moves with each section (strip theory). It is energy-consistent: in still water the force
+        does exactly the work that changes the water's kinetic energy ``m_a u_n^2 / 2``.
+        The two differ by ``-theta_t Im(u_r e^{i theta})``, which vanishes for a blade that does
+        not turn. With the projected form that term can feed energy into a blade whose
+        sections slide along its length while turning (a loop travelling to the tip), and very
+        flexible blades in large excursions (Ca >~ 1e3, L <~ 5) then whip until the solver
+        fails; with ``"rate"`` they reach a periodic state. On the 20 cm HDPE laboratory blade
+        the two agree to 0.3 %; the 20 cm foam blade's excursion profile changes
+        (docs/numerics.md, "Added mass").
+
     Returns
     -------
     BladeResult
     """
     Ca, B, KC, L, S, rho_ratio = check_groups(Ca, B, KC, L, S, rho_ratio)
+    if added_mass not in ADDED_MASS_FORMS:
+        raise ValueError(f"added_mass = {added_mass!r}: must be one of "
+                         f"{', '.join(map(repr, ADDED_MASS_FORMS))}")
     n = int(n)
     steps_per_period = int(steps_per_period)
     if n < 4:
@@ -271,14 +295,14 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
     params = dict(Ca=Ca, B=B, KC=KC, L=L, S=S, rho_ratio=rho_ratio, CD=cd, CM=cm, CF=cf,
                   coefficient_models=describe_models(CD, CM, CF), n=n,
                   steps_per_period_requested=steps_per_period, tol=tol, max_cycles=int(max_cycles),
-                  ramp_cycles=float(ramp_cycles), bed_gap=float(bed_gap))
+                  ramp_cycles=float(ramp_cycles), bed_gap=float(bed_gap), added_mass=added_mass)
     steps = steps_per_period
     refinements = 0
     accuracy_refinements = 0
     accuracy_fallback = False
     control = accuracy_control and not still_water
     t_start = time.perf_counter()
-    physics = (Ca, B, KC, L, S, rho_ratio, cd, cm, cf, forcing)
+    physics = (Ca, B, KC, L, S, rho_ratio, cd, cm, cf, forcing, ADDED_MASS_FORMS[added_mass])
     warm, stages = None, []
     if warm_start and theta0 is None and not still_water and n >= WARM_START_MIN_N:
         warm, stages = _coarse_start(n, steps, int(max_cycles), float(ramp_cycles), tol,
@@ -410,7 +434,7 @@ def _coarse_start(n, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton
 
 
 def _run(n, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton, Ca, B, KC, L, S,
-         rho_ratio, cd, cm, cf, forcing, th0, still_water, max_seconds, t_start, bed_gap,
+         rho_ratio, cd, cm, cf, forcing, amr, th0, still_water, max_seconds, t_start, bed_gap,
          predictor_limit=0.0, warm_levels=None):
     rec = np.zeros((steps, K.NREC))
     th = np.zeros((steps, n))
@@ -432,7 +456,8 @@ def _run(n, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton, Ca, B, 
         float(z[0]), dz, int(z.size), forcing.u_cos, forcing.u_sin, forcing.w_cos, forcing.w_sin,
         th0, bool(still_water), -float(bed_gap), rec, th, xr, xi, ten, cyc, cap,
         float(predictor_limit),
-        np.zeros((0, n)) if warm_levels is None else np.ascontiguousarray(warm_levels))
+        np.zeros((0, n)) if warm_levels is None else np.ascontiguousarray(warm_levels),
+        float(amr))
     return (status, cycles, fail_step, newton_total, newton_max, rec, th, xr, xi, ten, cyc,
             substeps)
 

@@ -94,9 +94,15 @@ class TableSpec:
     #: step doublings after a failure (the single-solve default is 3). In a sample of 800 grid
     #: points they rescued 1, at a fifth of the build time (a failure costs 1 + 2 + 4 + 8 runs)
     max_refinements: int = 0
+    #: form of the added-mass force (``blade.solve(added_mass=...)``)
+    added_mass: str = "projected"
     chunk: int = 256
 
     def __post_init__(self):
+        from .solver import ADDED_MASS_FORMS
+        if self.added_mass not in ADDED_MASS_FORMS:
+            raise ValueError(f"table added_mass = {self.added_mass!r}: must be one of "
+                             f"{', '.join(map(repr, ADDED_MASS_FORMS))}")
         for name in ("Ca", "B", "L", "KC"):
             ax = np.asarray(getattr(self, name), dtype=float)
             if ax.ndim != 1 or ax.size < 2 or np.any(~np.isfinite(ax)) or np.any(ax <= 0) \
@@ -116,6 +122,8 @@ class TableSpec:
         d.pop("chunk")
         if not d["accuracy_control"]:
             d.pop("accuracy_control")  # tables built before the option existed keep their hash
+        if d["added_mass"] == "projected":
+            d.pop("added_mass")        # likewise
         d["solver_version"] = SOLVER_VERSION
         return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
 
@@ -137,7 +145,9 @@ def _solve_with_table_settings(Ca, B, L, KC, settings):
                  steps_per_period=int(settings["steps_per_period"]), tol=float(settings["tol"]),
                  max_cycles=int(settings["max_cycles"]),
                  accuracy_control=bool(settings.get("accuracy_control", False)),
-                 max_refinements=int(settings.get("max_refinements", 3)))
+                 max_refinements=int(settings.get("max_refinements", 3)),
+                 # tables from before solver 1.6 used the paper's projected form
+                 added_mass=str(settings.get("added_mass", "projected")))
 
 
 def _solve_point(Ca, B, L, KC, spec: dict):
@@ -356,6 +366,7 @@ def _assemble(spec: TableSpec, pts, done):
         "max_cycles": spec.max_cycles, "solver_version": SOLVER_VERSION,
         "accuracy_control": int(spec.accuracy_control),
         "max_refinements": int(spec.max_refinements),
+        "added_mass": spec.added_mass,
         "fingerprint": spec.fingerprint(),
         "interpolation": "in log(le): cubic Hermite (modified Akima slopes) over log(Ca), "
                          "log(B), log(L); linear over log(KC)",
