@@ -154,6 +154,8 @@ def bench(which, reps, N, theta, ucos, usin, wcos, wsin, cD, cF, cAM, cFK, mI, L
     hvi = np.zeros(N)
     har = np.zeros(N)
     hai = np.zeros(N)
+    hth = np.zeros(N)
+    amr = 1.0
     K._positions(theta, N, h, xr, xi, cth, sth)
     for k in range(N):
         hvr[k] = -a * xr[k] + 0.1 * xr[k]

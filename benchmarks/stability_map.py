@@ -122,7 +122,7 @@ def points(args):
 
 
 # --------------------------------------------------------------------------- worker side
-def _solve_one(p, n, steps, tol, max_seconds):
+def _solve_one(p, n, steps, tol, max_seconds, added_mass="projected"):
     import warnings
 
     from blade.solver import DivergenceError, solve
@@ -131,7 +131,8 @@ def _solve_one(p, n, steps, tol, max_seconds):
     try:
         with warnings.catch_warnings(record=True) as w:
             warnings.simplefilter("always")
-            r = solve(**p, n=n, steps_per_period=steps, tol=tol, max_seconds=max_seconds)
+            r = solve(**p, n=n, steps_per_period=steps, tol=tol, max_seconds=max_seconds,
+                      added_mass=added_mass)
         s = r.summary
         msgs = " | ".join(str(x.message) for x in w)
         if not all(math.isfinite(float(s[q])) for q in QUANT):
@@ -167,9 +168,9 @@ def _worker(conn, settings):
         pid, p = task
         try:
             a = _solve_one(p, settings["n"], settings["steps"], settings["tol"],
-                           settings["max_seconds"])
+                           settings["max_seconds"], settings["added_mass"])
             b = _solve_one(p, settings["ref_n"], settings["ref_steps"], settings["ref_tol"],
-                           4 * settings["max_seconds"])
+                           4 * settings["max_seconds"], settings["added_mass"])
             conn.send((pid, a, b, ""))
         except BaseException:  # noqa: BLE001
             conn.send((pid, None, None, traceback.format_exc()[-400:]))
@@ -233,7 +234,8 @@ def sweep(args, csv_path):
         wr.writeheader()
         fh.flush()
     settings = dict(n=args.n, steps=args.steps, tol=args.tol, max_seconds=args.max_seconds,
-                    ref_n=args.ref_n, ref_steps=args.ref_steps, ref_tol=args.ref_tol)
+                    ref_n=args.ref_n, ref_steps=args.ref_steps, ref_tol=args.ref_tol,
+                    added_mass=args.added_mass)
     ctx = mp.get_context("spawn")
     nw = max(1, min(args.workers, 2, len(todo)))
 
@@ -464,6 +466,8 @@ def main(argv=None):
                     help="solver wall-time guard of the default run (2x run: 4x this)")
     ap.add_argument("--timeout", type=float, default=300.0, help="backstop per point [s]")
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--added-mass", default="projected", choices=("projected", "rate"),
+                    help="form of the added-mass force (blade.solve(added_mass=))")
     ap.add_argument("--resume", action="store_true")
     ap.add_argument("--tag", default="", help="suffix of the output files")
     ap.add_argument("--summary-only", action="store_true")
@@ -480,6 +484,8 @@ def main(argv=None):
     csv_path = FIG / f"stability_map{tag}.csv"
     png_path = FIG / f"stability_map{tag}.png"
     label = f"n={args.n}, {args.steps} steps/period, tol={args.tol:g}"
+    if args.added_mass != "projected":
+        label += f", added_mass={args.added_mass}"
     if (args.ref_n, args.ref_steps, args.ref_tol) != (2 * args.n, 2 * args.steps, args.tol):
         label += (f" (compared with n={args.ref_n}, {args.ref_steps} steps/period, "
                   f"tol={args.ref_tol:g})")

@@ -24,6 +24,9 @@ def _add_solve(sub):
     p.add_argument("--CD", type=float, default=None, help="drag coefficient (default Graham KC law)")
     p.add_argument("--CM", type=float, default=None, help="added-mass coefficient (default KC law)")
     p.add_argument("--CF", type=float, default=0.1, help="skin-friction coefficient (default 0.1)")
+    p.add_argument("--added-mass", default="rate", choices=("rate", "projected"),
+                   help="added-mass form: rate of change of the normal relative velocity "
+                        "(default, energy-consistent) or the paper's projected acceleration")
     p.add_argument("--n", type=int, default=None, help="segments along the blade")
     p.add_argument("--steps-per-period", type=int, default=None)
     p.add_argument("--forcing", default=None, help="netCDF file with u(z, phase), w(z, phase) "
@@ -38,7 +41,7 @@ def _add_solve(sub):
 def _cmd_solve(a):
     from . import solver, forcing
     from ._io import write_netcdf
-    kw = {"CD": a.CD, "CM": a.CM, "CF": a.CF}
+    kw = {"CD": a.CD, "CM": a.CM, "CF": a.CF, "added_mass": a.added_mass}
     if a.n:
         kw["n"] = a.n
     if a.steps_per_period:

@@ -19,13 +19,13 @@ from .model import (check_groups, dimensionless_groups, second_moment_of_area, R
                     GRAVITY)
 from ._validate import require_positive
 
-SOLVER_VERSION = "1.5"   # 1.2 warm start, subharmonic states; 1.3 cap averages; 1.4 cap means,
-#                           not envelopes; 1.5 damped (inelastic) bed contact (the added_mass
-#                           option leaves the default, projected form bit-identical)
+SOLVER_VERSION = "1.6"   # 1.2 warm start, subharmonic states; 1.3 cap averages; 1.4 cap means,
+#                           not envelopes; 1.5 damped (inelastic) bed contact; 1.6 added mass on
+#                           the rate of change of the normal relative velocity by default
 
 #: added-mass forms: the factor of the rotation term -theta_t u_t in the kernel
 ADDED_MASS_FORMS = {"rate": 1.0, "projected": 0.0}
-DEFAULT_ADDED_MASS = "projected"   # the paper's form; see solve(added_mass=)
+DEFAULT_ADDED_MASS = "rate"   # energy-consistent; "projected" is the paper's form (docs/numerics.md)
 
 #: defaults for a single solve; chosen from the error-vs-run-time study (docs/performance.md)
 DEFAULT_N = 128
@@ -247,21 +247,20 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
         periods; ``(dropped)`` marks a run whose state was not used) and ``coarse_cycles``;
         ``cycles`` counts the final fine-grid run only.
 
-    added_mass : {"projected", "rate"}
+    added_mass : {"rate", "projected"}
         Form of the added-mass force, ``(pi/4) rho C_M b^2`` times
-        ``"projected"`` (default): the normal projection of the relative acceleration,
-        ``Re(du_r/dt e^{i theta})``, as Luhar & Nepf (2016) write it;
-        ``"rate"``: the rate of change of the blade-normal relative velocity,
+        ``"rate"`` (default): the rate of change of the blade-normal relative velocity,
         ``d/dt Re(u_r e^{i theta})``, i.e. the change of the normal momentum of the water that
-        moves with each section (strip theory). It is energy-consistent: in still water the force
-        does exactly the work that changes the water's kinetic energy ``m_a u_n^2 / 2``.
+        moves with each section (strip theory). It is energy-consistent: in still water the
+        force does exactly the work that changes the water's kinetic energy ``m_a u_n^2 / 2``.
+        ``"projected"``: the normal projection of the relative acceleration,
+        ``Re(du_r/dt e^{i theta})``, as Luhar & Nepf (2016) write it.
         The two differ by ``-theta_t Im(u_r e^{i theta})``, which vanishes for a blade that does
-        not turn. With the projected form that term can feed energy into a blade whose
-        sections slide along its length while turning (a loop travelling to the tip), and very
-        flexible blades in large excursions (Ca >~ 1e3, L <~ 5) then whip until the solver
-        fails; with ``"rate"`` they reach a periodic state. On the 20 cm HDPE laboratory blade
-        the two agree to 0.3 %; the 20 cm foam blade's excursion profile changes
-        (docs/numerics.md, "Added mass").
+        not turn. The projected form can feed energy into a blade whose sections slide along
+        its length while turning (a loop travelling to the tip): very flexible blades in large
+        excursions (Ca >~ 1e3, L <~ 5) then whip until the solver fails. On the paper's
+        laboratory cases both forms reproduce its stated results, the rate form slightly
+        better (docs/numerics.md, "Added mass"; docs/validation.md).
 
     Returns
     -------
@@ -356,6 +355,9 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
                     "into a loop, events the model has no contact physics for, and there more "
                     "steps_per_period or a finer n do not help (docs/performance.md, 'What "
                     "fails'); blade.effective_length gives a flagged estimate from the table")
+            if added_mass == "projected":
+                hint += ("; with added_mass='projected' such blades whip: the default 'rate' "
+                         "form converges on most of them (docs/numerics.md, 'Added mass')")
         else:
             hint = "hint: try more steps per period (steps_per_period) or a finer grid (n)"
         raise DivergenceError(
@@ -526,8 +528,8 @@ def _result(out, params, forcing, n, steps, refinements, seconds, status, still_
         "le_max": ratio(fmax, rmax),
         "le_dissipation": ratio(P, Pr),
         # the same from the drag dissipation alone (C_D|u_n|^3 + C_F|u_t|^3, always >= 0): the
-        # Morison inertia terms do not conserve energy on a moving blade, so the two differ where
-        # the blade moves out of phase with the flow (about 1 % in the laboratory cases)
+        # inertia terms also exchange work with the moving blade, so the two differ where the
+        # blade moves out of phase with the flow (about 1 % in the laboratory cases)
         "le_drag_dissipation": ratio(Dv, Dr),
         "dissipation": Dv,
         "rigid_dissipation": Dr,
@@ -546,6 +548,7 @@ def _result(out, params, forcing, n, steps, refinements, seconds, status, still_
         "newton_iterations_max": int(newton_max),
         "substeps": int(substeps),
         "predictor_error": float(cyc[max(ncyc - 1, 0), K.CYC_PRED]),
+        "added_mass": params["added_mass"],
     }
     if still_water:
         for k in ("le_rms", "le_max", "le_dissipation", "le_drag_dissipation"):

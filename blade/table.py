@@ -84,7 +84,12 @@ class TableSpec:
     n: int = 48                 # with 80 steps: <= 0.5 % discretisation error in l_e
     steps_per_period: int = 80  # (docs/performance.md)
     tol: float = 1e-4
-    max_cycles: int = 150
+    #: solver 1.6: periodic points need a median of 9 and a 90th percentile of 16 waves at these
+    #: settings. The ~15 % at Ca > 1e3 that never become periodic (and sub-cycle through their
+    #: turn-overs) took two thirds of the build at a cap of 150 (22 min at 60). Their 10-wave
+    #: means at 40 waves are those at 150 to a median 0.4 %, largest 3.7 % (25 points), inside
+    #: the scatter of a non-periodic blade (docs/tables.md)
+    max_cycles: int = 40
     CF: float = 0.1
     CM: float | None = None  # None: the KC law of blade.coefficients
     #: rerun points whose predictor error shows an unresolved fast motion with more steps (the
@@ -95,7 +100,7 @@ class TableSpec:
     #: points they rescued 1, at a fifth of the build time (a failure costs 1 + 2 + 4 + 8 runs)
     max_refinements: int = 0
     #: form of the added-mass force (``blade.solve(added_mass=...)``)
-    added_mass: str = "projected"
+    added_mass: str = "rate"
     chunk: int = 256
 
     def __post_init__(self):

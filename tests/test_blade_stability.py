@@ -9,7 +9,13 @@ answer does not jump). Points are picked for what they exercise:
 - the most Newton iterations per step (extreme KC, tiny L),
 - strong buoyancy (B ~ 1000),
 - a stiff blade in an added-mass dominated flow (Ca ~ 0.03, KC ~ 0.5),
-- a very flexible blade at the top of the field Ca range.
+- a very flexible blade at the top of the field Ca range,
+- very flexible blades laid flat by large excursions (Ca ~ 1e4-1e5, L ~ 0.3), which the paper's
+  projected added mass whipped into failure (solver 1.6 converges on them).
+
+Points picked on the projected-form map for what that form does (time-step refinement,
+subharmonic states, a non-periodic blade) pin ``added_mass="projected"``: the machinery they
+exercise is the same for both forms.
 
 Plus one point of the regime that still fails (field ranges, small B/Ca, L ~ 1): whatever the
 solver does there it must either converge to finite numbers or raise DivergenceError naming the
@@ -29,10 +35,12 @@ from blade.solver import DivergenceError, solve
 # (id in docs/figures/stability_map.csv, groups, n, le_rms at n=128 from the map, band)
 HARD = [
     ("f0014 field, needs time-step refinement",
-     dict(Ca=271.657, B=6.39102, KC=44.3535, L=0.668339, S=0.00245842, rho_ratio=0.529913),
+     dict(Ca=271.657, B=6.39102, KC=44.3535, L=0.668339, S=0.00245842, rho_ratio=0.529913,
+          added_mass="projected"),
      64, 0.1552, 0.03),
     ("f0066 field, needs time-step refinement",
-     dict(Ca=669.729, B=22.5442, KC=27.672, L=1.42867, S=0.0192966, rho_ratio=0.631004),
+     dict(Ca=669.729, B=22.5442, KC=27.672, L=1.42867, S=0.0192966, rho_ratio=0.631004,
+          added_mass="projected"),
      64, 0.1620, 0.03),
     ("w0107 KC ~ 1700, L ~ 0.1, ~4 Newton iterations per step",
      dict(Ca=1184.07, B=0.19034, KC=1735.16, L=0.109171, S=0.392752, rho_ratio=0.828923),
@@ -46,6 +54,14 @@ HARD = [
     ("f0085 very flexible, Ca ~ 6e4",
      dict(Ca=63594.0, B=1.36416, KC=15.5347, L=42.2191, S=0.0109625, rho_ratio=1.32597),
      64, 0.0249, 0.15),  # n = 64 under-resolves the bending layer at this Ca (~8 % low)
+    # solver 1.6 (rate added mass): field points that whipped into DivergenceError with the
+    # projected form; they need the accuracy control's finer steps (1920 per period)
+    ("f0039 field, Ca ~ 3e4, L ~ 0.4, laid flat every half wave",
+     dict(Ca=34930.3, B=4.10438, KC=144.329, L=0.367341, S=0.159956, rho_ratio=1.03995),
+     64, 0.06719, 0.03),
+    ("f0102 field, Ca ~ 9e4, L ~ 0.3",
+     dict(Ca=88417.4, B=6.3184, KC=42.1213, L=0.317647, S=0.0506186, rho_ratio=0.909214),
+     64, 0.04402, 0.06),  # n = 64 is 4 % low here
 ]
 
 SUMMARY_FINITE = ("force_rms", "force_max", "rigid_force_rms", "le_rms", "le_max",
@@ -94,9 +110,9 @@ SUBHARMONIC = {
     # stability-map points that repeat every 2 and every 3 waves (they hit the cycle cap before
     # the solver recognised subharmonic states)
     "f0128 (period 2)": (dict(Ca=93.1093, B=2.18913, KC=37.739, L=1.4762, S=0.0176591,
-                              rho_ratio=1.34057), 2),
+                              rho_ratio=1.34057, added_mass="projected"), 2),
     "f0105 (period 3)": (dict(Ca=5281.96, B=2.47454, KC=666.116, L=3.12799, S=0.0184384,
-                              rho_ratio=1.08133), 3),
+                              rho_ratio=1.08133, added_mass="projected"), 3),
 }
 
 
@@ -141,7 +157,8 @@ def test_non_periodic_blade_figures_are_smooth_in_the_inputs():
     10-wave averages of le_dissipation spread by 3.6 % where the last wave alone spreads by
     14 % (n = 64): the averaged figure is the one a table can interpolate."""
     from blade import _kernel as K
-    base = dict(B=27.3434, KC=108.842, L=4.54773, S=0.022625, rho_ratio=0.398173, n=64)
+    base = dict(B=27.3434, KC=108.842, L=4.54773, S=0.022625, rho_ratio=0.398173, n=64,
+                added_mass="projected")
     avg, last = [], []
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
@@ -152,3 +169,50 @@ def test_non_periodic_blade_figures_are_smooth_in_the_inputs():
             last.append(r.cycle_metrics[-1, K.CYC_POWER] / r.summary["rigid_power"])
     spread = {k: np.ptp(v) / np.mean(v) for k, v in (("avg", avg), ("last", last))}
     assert spread["avg"] < 0.06 and spread["avg"] < 0.5 * spread["last"], spread
+
+
+# --------------------------------------------------------------------------- added-mass form
+# Field points where the paper's projected added mass whips the blade until the solver fails
+# (DivergenceError in the stability map at n = 128) and the rate form reaches a periodic state.
+WHIP = [
+    ("f0088", dict(Ca=14163.1, B=1.06519, KC=19.765, L=0.391571, S=0.075483,
+                   rho_ratio=0.632569)),
+    ("f0012", dict(Ca=17339.3, B=4.83873, KC=39.5558, L=0.204218, S=0.0790896,
+                   rho_ratio=1.10145)),
+]
+
+
+@pytest.mark.parametrize("name,groups", WHIP, ids=[w[0] for w in WHIP])
+def test_rate_added_mass_converges_where_the_projected_form_whips(name, groups):
+    with pytest.raises(DivergenceError):
+        solve(**groups, n=64, added_mass="projected")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        a = solve(**groups, n=64).summary                   # the default is the rate form
+        b = solve(**groups, n=128, steps_per_period=240).summary
+    assert a["converged"] and b["converged"]
+    for q in ("le_dissipation", "le_rms", "tip_excursion"):
+        assert math.isfinite(a[q]) and a[q] > 0
+        # grid convergence: n = 64 -> 128 changes l_e by 1.3-1.4 % at these points
+        assert abs(a[q] - b[q]) <= 0.02 * abs(b[q]), (q, a[q], b[q])
+    # the large-excursion, large-Ca limit: l_e/l ~ Ca^(-1/3) (paper Sec. 3.2), within a factor 2
+    # of the Luhar & Nepf (2011) asymptote 0.9 Ca_11^(-1/3), Ca_11 = C_D Ca / 2
+    cd = max(10 * groups["KC"] ** (-1 / 3), 1.95)
+    asym = 0.9 * (0.5 * cd * groups["Ca"]) ** (-1 / 3)
+    assert 0.5 * asym < b["le_rms"] < 2 * asym, (b["le_rms"], asym)
+
+
+def test_added_mass_forms_agree_on_a_laboratory_blade():
+    """The forms differ by theta_t times the tangential relative velocity: small for the paper's
+    20 cm HDPE blade (Ca 36, L 3), whose sections turn slowly."""
+    groups = dict(Ca=36.0, B=0.15, KC=20.6, L=3.03, S=0.02, rho_ratio=0.95)
+    p = solve(**groups, n=64, added_mass="projected").summary
+    r = solve(**groups, n=64).summary
+    for q in ("le_dissipation", "le_rms", "tip_excursion"):
+        assert abs(r[q] - p[q]) <= 0.015 * abs(p[q]), (q, p[q], r[q])
+    assert r["le_dissipation"] != p["le_dissipation"]   # the option does reach the kernel
+
+
+def test_added_mass_form_is_validated():
+    with pytest.raises(ValueError, match="added_mass"):
+        solve(Ca=1.0, B=0.1, KC=20.0, L=1.0, added_mass="lighthill")

@@ -258,33 +258,32 @@ def _orders(values):
 
 def test_convergence_order_in_time():
     """Fix n = 64, steps per period 60, 120, 240, 480 (BDF2): successive differences of the tip
-    trajectory tip_x(t) (max norm at the 60 common phases), of the tip excursion and of the
-    dissipation effective length have ratio ~4.
+    trajectory tip_x(t) (max norm at the 60 common phases) and of the tip excursion have ratio ~4.
 
-    Measured orders (60/120/240/480): tip_x(t) 1.94, 1.97; tip_excursion 2.46, 2.00;
-    le_dissipation 2.28, 2.15.
+    Measured orders (60/120/240/480, solver 1.6): tip_x(t) 1.95, 1.98; tip_excursion 2.03, 2.03.
 
-    le_rms is different: its time error is far below second order in this range (successive differences
-    6.6e-5, 4.2e-6, 1.8e-7 for 60/120/240/480 steps: orders 4.0 and 4.5): the error of BDF2 is
-    mostly a phase error, and an RMS is blind to phase, so the dt^2 term of le_rms has a tiny
-    coefficient and only shows below ~1e-7. Its check here is "at least second order"
-    (order >= 1.6 and error < 1e-4 at 60 steps); the [1.6, 2.6] band is checked for le_rms in
-    space, where it is 2.00."""
-    steps = [60, 120, 240, 480]
+    The effective lengths are different: their time error is small and changes sign inside this
+    range (le_rms differences -1.7e-6, +1.1e-5, +7.1e-6; le_dissipation -1.2e-4, -2.1e-5,
+    -7.1e-7), since the error of BDF2 is mostly a phase error and a cycle average is nearly
+    blind to phase. Their check is against a 1920-step reference (relative errors): the error at
+    60 steps is small (le_dissipation 4.8e-4, le_rms 4.7e-5) and at 960 steps it has fallen by
+    at least 64x, i.e. at an average order >= 1.5 over four doublings, or is below 2e-6
+    (measured at 960: le_dissipation 2.8e-6, 170x less; le_rms 1.3e-6)."""
+    steps = [60, 120, 240, 480, 960, 1920]
     runs = [blade.solve(**FLEX, n=64, steps_per_period=st, **ORDER_RUN) for st in steps]
     for r in runs:
         assert r.summary["converged"], r.summary
         assert r.summary["steps_per_period"] in steps  # no automatic refinement
-    tip = [r.to_dataset().tip_x.values[st // 60 - 1::st // 60] for r, st in zip(runs, steps)]
-    exc = [r.summary["tip_excursion"] for r in runs]
-    led = [r.summary["le_dissipation"] for r in runs]
-    le = [r.summary["le_rms"] for r in runs]
-    for name, vals in (("tip_x(t)", tip), ("tip_excursion", exc), ("le_dissipation", led)):
+    tip = [r.to_dataset().tip_x.values[st // 60 - 1::st // 60] for r, st in zip(runs[:4], steps)]
+    exc = [r.summary["tip_excursion"] for r in runs[:4]]
+    for name, vals in (("tip_x(t)", tip), ("tip_excursion", exc)):
         p = _orders(vals)
         assert np.all((p > 1.6) & (p < 2.6)), f"time order of {name}: {np.round(p, 2)}"
-    p = _orders(le)
-    assert np.all(p > 1.6), f"time order of le_rms: {np.round(p, 2)}"
-    assert abs(le[0] - le[-1]) < 1e-4
+    for name, e60_max in (("le_dissipation", 1e-3), ("le_rms", 1e-4)):
+        v = np.array([r.summary[name] for r in runs])
+        err = np.abs(v[:-1] - v[-1]) / v[-1]
+        assert err[0] < e60_max, (name, err)
+        assert err[4] <= max(err[0] / 64, 2e-6), (name, err)
 
 
 def test_convergence_order_in_space():
@@ -417,3 +416,48 @@ def test_laboratory_case_end_to_end(case, forcing):
         assert s["force_max_N"] == pytest.approx(force_max)
     else:
         assert 0.8 < s["tip_excursion"] < 1.4
+
+
+# ---------------------------------------------------------------------------------------------
+# added mass: the rate form conserves the mechanical energy of a drag-free blade in still water
+def _mechanical_energy(res, groups, steps):
+    """Cycle-mean of bending + blade kinetic + added-mass kinetic energy (``m_a u_n^2 / 2``), in
+    the solver's units (EI/l), from the stored last cycle; an independent post-processing of the
+    positions and angles, not the kernel's own numbers."""
+    ds = res.to_dataset()
+    th, x, z = ds.theta.values, ds.x.values, ds.z.values
+    n = th.shape[1]
+    h = 1.0 / n
+    dt = 2 * np.pi / steps
+    vx, vz = np.gradient(x, dt, axis=0), np.gradient(z, dt, axis=0)
+    vn = vx * np.cos(th) - vz * np.sin(th)
+    ths = np.diff(np.concatenate([-th[:, :1], th, th[:, -1:]], axis=1), axis=1) / h
+    m_blade = 2 * np.pi * groups["Ca"] * groups["S"] / groups["KC"] * groups["rho_ratio"] \
+        * groups["L"]
+    m_added = 0.5 * np.pi ** 2 * groups["Ca"] / groups["KC"] * groups["L"]   # C_M = 1
+    E = (0.5 * h * (np.sum(ths[:, 1:-1] ** 2, axis=1) + 0.5 * ths[:, 0] ** 2)
+         + 0.5 * h * np.sum(m_blade * (vx ** 2 + vz ** 2) + m_added * vn ** 2, axis=1))
+    return float(E[2:-2].mean())
+
+
+def test_rate_added_mass_conserves_energy_in_still_water():
+    """A blade released from a large bend (tip angle 2.5 rad) in still water, no drag, no
+    friction, no buoyancy: with the rate form the energy after 20 waves is the energy after one
+    to within BDF2's numerical damping, which falls as dt^2 (measured: -0.27 % at 960 steps per
+    wave, -0.075 % at 1920). The paper's projected form does work on the blade that is not the
+    change of any kinetic energy: its 'energy' moves by 28 % whatever the step."""
+    groups = dict(Ca=10.0, B=0.0, KC=5.0, L=1.0, S=0.02, rho_ratio=1.0)
+    n = 32
+    s = (np.arange(n) + 0.5) / n
+    kw = dict(CD=1e-12, CF=0.0, CM=1.0, n=n, theta0=2.5 * (2 * s - s * s), still_water=True,
+              warm_start=False, bed_gap=5.0, newton_tol=1e-11, max_newton=40)
+    drift = {}
+    for form in ("rate", "projected"):
+        for steps in (960, 1920):
+            e = [_mechanical_energy(blade.solve(**groups, **kw, steps_per_period=steps,
+                                                max_cycles=mc, added_mass=form), groups, steps)
+                 for mc in (1, 20)]
+            drift[form, steps] = e[1] / e[0] - 1.0
+    assert abs(drift["rate", 960]) < 5e-3 and abs(drift["rate", 1920]) < 1.5e-3, drift
+    assert abs(drift["rate", 960]) > 2.5 * abs(drift["rate", 1920]), drift   # numerical, ~dt^2
+    assert abs(drift["projected", 960]) > 0.05 and abs(drift["projected", 1920]) > 0.05, drift

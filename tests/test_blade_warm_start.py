@@ -64,9 +64,10 @@ def test_warm_start_more_accurate_than_its_tolerance():
 
 
 def test_warm_start_dropped_when_the_fine_grid_needs_accuracy_control():
-    """A field seagrass blade whose flip the 120-step grid cannot resolve: the fine stage stops
-    for the accuracy control, the warm start is dropped and the run is exactly the cold one."""
-    case = dict(Ca=6455.0, B=30.0, KC=240.0, L=2.62, S=0.02, rho_ratio=0.9)
+    """A field blade whose turn-over the 120-step grid cannot resolve (stability-map point
+    w0014): the fine stage stops for the accuracy control, the warm start is dropped and the run
+    is exactly the cold one."""
+    case = dict(Ca=121139.0, B=30.3206, KC=7.4346, L=3.3276, S=0.19732, rho_ratio=0.64692)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         warm = blade.solve(**case, n=128).summary
