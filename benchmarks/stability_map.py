@@ -122,7 +122,7 @@ def points(args):
 
 
 # --------------------------------------------------------------------------- worker side
-def _solve_one(p, n, steps, tol, max_seconds, added_mass="projected"):
+def _solve_one(p, n, steps, tol, max_seconds, added_mass=None):
     import warnings
 
     from blade.solver import DivergenceError, solve
@@ -131,8 +131,9 @@ def _solve_one(p, n, steps, tol, max_seconds, added_mass="projected"):
     try:
         with warnings.catch_warnings(record=True) as w:
             warnings.simplefilter("always")
+            form = {} if added_mass is None else {"added_mass": added_mass}
             r = solve(**p, n=n, steps_per_period=steps, tol=tol, max_seconds=max_seconds,
-                      added_mass=added_mass)
+                      **form)
         s = r.summary
         msgs = " | ".join(str(x.message) for x in w)
         if not all(math.isfinite(float(s[q])) for q in QUANT):
@@ -466,8 +467,9 @@ def main(argv=None):
                     help="solver wall-time guard of the default run (2x run: 4x this)")
     ap.add_argument("--timeout", type=float, default=300.0, help="backstop per point [s]")
     ap.add_argument("--workers", type=int, default=2)
-    ap.add_argument("--added-mass", default="projected", choices=("projected", "rate"),
-                    help="form of the added-mass force (blade.solve(added_mass=))")
+    ap.add_argument("--added-mass", default=None, choices=("rate", "projected"),
+                    help="form of the added-mass force (default: the solver's, "
+                         "blade.solve(added_mass=))")
     ap.add_argument("--resume", action="store_true")
     ap.add_argument("--tag", default="", help="suffix of the output files")
     ap.add_argument("--summary-only", action="store_true")
@@ -484,7 +486,7 @@ def main(argv=None):
     csv_path = FIG / f"stability_map{tag}.csv"
     png_path = FIG / f"stability_map{tag}.png"
     label = f"n={args.n}, {args.steps} steps/period, tol={args.tol:g}"
-    if args.added_mass != "projected":
+    if args.added_mass is not None:
         label += f", added_mass={args.added_mass}"
     if (args.ref_n, args.ref_steps, args.ref_tol) != (2 * args.n, 2 * args.steps, args.tol):
         label += (f" (compared with n={args.ref_n}, {args.ref_steps} steps/period, "

@@ -19,7 +19,8 @@ def __getattr__(name):
     # the solver and the tables pull in numba/xarray; import them on first use so that
     # `import blade` stays cheap for the canopy layer and the CLI's --help
     import importlib
-    if name in ("solve", "solve_dimensional", "BladeResult", "SolverError", "DivergenceError"):
+    if name in ("solve", "solve_dimensional", "BladeResult", "SolverError", "DivergenceError",
+                "SlenderBladeWarning"):
         return getattr(importlib.import_module(".solver", __name__), name)
     if name in ("effective_length", "effective_length_dimensional"):
         return getattr(importlib.import_module(".table", __name__), name)

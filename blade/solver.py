@@ -64,6 +64,10 @@ SUMMARY_KEYS = ("force_rms", "force_max", "rigid_force_rms", "rigid_force_max", 
                 "le_dissipation", "tip_excursion", "cycles", "converged", "seconds")
 
 
+class SlenderBladeWarning(RuntimeWarning):
+    """The inputs describe a plate wider than it is long (l/b = KC L / 2 pi < 1)."""
+
+
 class SolverError(RuntimeError):
     """The solver could not produce a result for these parameters."""
 
@@ -267,6 +271,13 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
     BladeResult
     """
     Ca, B, KC, L, S, rho_ratio = check_groups(Ca, B, KC, L, S, rho_ratio)
+    if KC * L < 2 * math.pi:
+        # KC L = (2 pi A_w / b)(l / A_w) = 2 pi l / b
+        warnings.warn(f"KC L / (2 pi) = l/b = {KC * L / (2 * math.pi):.3g} < 1 (KC={KC:g}, "
+                      f"L={L:g}): this blade is wider than it is long, and the slender-blade "
+                      "model (strip-theory drag and added mass) does not describe it; the "
+                      "stability map's only failures are such plates (docs/performance.md)",
+                      SlenderBladeWarning, stacklevel=2)
     if added_mass not in ADDED_MASS_FORMS:
         raise ValueError(f"added_mass = {added_mass!r}: must be one of "
                          f"{', '.join(map(repr, ADDED_MASS_FORMS))}")

@@ -30,7 +30,7 @@ import warnings
 import numpy as np
 import pytest
 
-from blade.solver import DivergenceError, solve
+from blade.solver import DivergenceError, SlenderBladeWarning, solve
 
 # (id in docs/figures/stability_map.csv, groups, n, le_rms at n=128 from the map, band)
 HARD = [
@@ -75,6 +75,8 @@ def test_hard_point_converges_finite(name, groups, n, le_ref, band):
         # ... but the accuracy warning (the fast motion could not be resolved, the coarse step's
         # answer is returned and flagged) is expected at the hardest field points
         warnings.filterwarnings("ignore", message="blade solver could not resolve the fast motion")
+        # w0338 is a plate (l/b = 0.18): said, and still solved
+        warnings.filterwarnings("ignore", category=SlenderBladeWarning)
         r = solve(**groups, n=n, max_seconds=30)
     s = r.summary
     assert s["converged"], f"{name}: not converged after {s['cycles']} cycles"
@@ -216,3 +218,17 @@ def test_added_mass_forms_agree_on_a_laboratory_blade():
 def test_added_mass_form_is_validated():
     with pytest.raises(ValueError, match="added_mass"):
         solve(Ca=1.0, B=0.1, KC=20.0, L=1.0, added_mass="lighthill")
+
+
+def test_plate_wider_than_long_is_warned_about():
+    """l/b = KC L / (2 pi): KC 1.1 and L 0.17 is a 'blade' 35 times wider than long (map point
+    w0226, one of the 17 DivergenceErrors): the solver says so before it tries."""
+    with pytest.warns(SlenderBladeWarning, match=r"l/b = 0.0286"):
+        try:
+            solve(Ca=28420.9, B=1.21864, KC=1.08297, L=0.165951, S=0.404161, rho_ratio=0.515166,
+                  n=32, max_refinements=0)
+        except DivergenceError:
+            pass
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", SlenderBladeWarning)
+        solve(Ca=36.0, B=0.15, KC=20.6, L=3.03, S=0.02, rho_ratio=0.95, n=32)   # l/b = 9.9

@@ -443,10 +443,10 @@ def _mechanical_energy(res, groups, steps):
 def test_rate_added_mass_conserves_energy_in_still_water():
     """A blade released from a large bend (tip angle 2.5 rad) in still water, no drag, no
     friction, no buoyancy: with the rate form the energy after 20 waves is the energy after one
-    to within BDF2's numerical damping, which falls as dt^2 (measured: -0.27 % at 960 steps per
-    wave, -0.075 % at 1920). The paper's projected form does work on the blade that is not the
-    change of any kinetic energy: its 'energy' moves by 28 % whatever the step."""
-    groups = dict(Ca=10.0, B=0.0, KC=5.0, L=1.0, S=0.02, rho_ratio=1.0)
+    to within BDF2's numerical damping, which falls as dt^2 (measured: -0.62 % at 960 steps per
+    wave, -0.16 % at 1920). The paper's projected form does work on the blade that is not the
+    change of any kinetic energy: its 'energy' falls by 21-22 % whatever the step."""
+    groups = dict(Ca=10.0, B=0.0, KC=10.0, L=1.0, S=0.02, rho_ratio=1.0)   # l/b = 1.6
     n = 32
     s = (np.arange(n) + 0.5) / n
     kw = dict(CD=1e-12, CF=0.0, CM=1.0, n=n, theta0=2.5 * (2 * s - s * s), still_water=True,
@@ -458,6 +458,6 @@ def test_rate_added_mass_conserves_energy_in_still_water():
                                                 max_cycles=mc, added_mass=form), groups, steps)
                  for mc in (1, 20)]
             drift[form, steps] = e[1] / e[0] - 1.0
-    assert abs(drift["rate", 960]) < 5e-3 and abs(drift["rate", 1920]) < 1.5e-3, drift
+    assert abs(drift["rate", 960]) < 1e-2 and abs(drift["rate", 1920]) < 3e-3, drift
     assert abs(drift["rate", 960]) > 2.5 * abs(drift["rate", 1920]), drift   # numerical, ~dt^2
     assert abs(drift["projected", 960]) > 0.05 and abs(drift["projected", 1920]) > 0.05, drift
