@@ -366,6 +366,9 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
                     "into a loop, events the model has no contact physics for, and there more "
                     "steps_per_period or a finer n do not help (docs/performance.md, 'What "
                     "fails'); blade.effective_length gives a flagged estimate from the table")
+            if KC * L < 2 * math.pi:
+                hint += (f"; here l/b = KC L / (2 pi) = {KC * L / (2 * math.pi):.3g}: a plate "
+                         "wider than it is long, outside the slender-blade model")
             if added_mass == "projected":
                 hint += ("; with added_mass='projected' such blades whip: the default 'rate' "
                          "form converges on most of them (docs/numerics.md, 'Added mass')")
