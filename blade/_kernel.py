@@ -783,7 +783,10 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
         cyc_metrics[cycle, CYC_PERIOD] = 1.0
         # accuracy control: the first Newton correction is the predictor's error; a fast event
         # the step cannot resolve (a blade flipping over) shows as a correction of order 0.1 rad
-        if predictor_limit > 0.0 and pred_max > predictor_limit and not still_water:
+        # (not in the first wave after a warm start: the interpolated state settles onto the
+        # finer grid there, a jolt of the start, not of the motion)
+        if predictor_limit > 0.0 and pred_max > predictor_limit and not still_water \
+                and not (warm and cycle == 0):
             return TOO_COARSE, cycle + 1, step, total_newton, max_used, substeps
         if cycle >= ramp_cycles + 1 and prev_rms >= 0.0:
             d1 = abs(rms - prev_rms) <= tol * max(abs(rms), 1e-12)

@@ -37,10 +37,11 @@ DEFAULT_MAX_NEWTON = 12
 MAX_REFINEMENTS = 3
 #: accuracy control: a cycle whose largest predictor correction (the first Newton correction, the
 #: O(dt^3) local error indicator) exceeds this [rad] is rerun with proportionally more steps.
-#: Calibrated in docs/performance.md: laboratory blades stay below 6e-3 rad even at 60 steps
-#: (le error <= 0.3 %); a field seagrass blade (Ca ~ 6e3) shows 0.7 rad at 120 steps (17 % error)
-#: and 0.07 rad at 960 (0.3 %).
-PREDICTOR_LIMIT = 0.1
+#: Calibrated in docs/numerics.md: laboratory blades stay below 6e-3 rad even at 60 steps
+#: (le error <= 0.3 %); very flexible low-KC blades (Ca ~ 3e3, KC 6-10) show 0.024-0.035 rad at
+#: 240 steps with le 10-13 % off, and land within 1-2 % of 960 steps at 480. (0.1 until 1.6
+#: let those through: 7 of the 9 field points of the map that disagreed with the 2x run.)
+PREDICTOR_LIMIT = 0.02
 MAX_STEPS_PER_PERIOD = 1920
 #: a run that reaches the cycle cap without a periodic state reports averages over this many
 #: last waves (fewer if the run was shorter). Longer windows average out more of a wandering

@@ -5,6 +5,7 @@ import warnings
 import pytest
 
 import blade
+from blade.solver import PREDICTOR_LIMIT
 
 # stability-map point f0039: Ca 3.5e4, L 0.37, laid flat and turned over every half wave
 FIELD = dict(Ca=34930.3, B=4.10438, KC=144.329, L=0.367341, S=0.159956, rho_ratio=1.03995)
@@ -27,17 +28,17 @@ def test_field_blade_is_refined_to_the_converged_answer():
     assert coarse["predictor_error"] > 0.1            # the indicator sees the problem
     assert abs(coarse["le_dissipation"] / ref["le_dissipation"] - 1) > 0.01
     assert auto["steps_per_period"] >= 480 and auto["accuracy_refinements"] >= 1
-    assert auto["predictor_error"] <= 0.1 and auto["converged"] and ref["converged"]
+    assert auto["predictor_error"] <= PREDICTOR_LIMIT and auto["converged"] and ref["converged"]
     assert auto["le_dissipation"] == pytest.approx(ref["le_dissipation"], rel=0.005)
 
 
 def test_seagrass_blade_is_resolved_at_the_default_step():
     """The 50 cm field seagrass blade in 4 s waves: the default step is enough (predictor
-    corrections < 0.1 rad, no refinement) and within 0.5 % of a 1920-step run."""
+    corrections below the accuracy limit, no refinement) and within 0.5 % of a 1920-step run."""
     seagrass = dict(Ca=6455.0, B=30.0, KC=240.0, L=2.62, S=0.03, rho_ratio=0.9)
     auto = blade.solve(**seagrass, n=128).summary
     ref = blade.solve(**seagrass, n=128, steps_per_period=1920, accuracy_control=False).summary
-    assert auto["accuracy_refinements"] == 0 and auto["predictor_error"] < 0.1
+    assert auto["accuracy_refinements"] == 0 and auto["predictor_error"] < PREDICTOR_LIMIT
     assert auto["converged"] and ref["converged"]
     assert auto["le_dissipation"] == pytest.approx(ref["le_dissipation"], rel=0.005)
 

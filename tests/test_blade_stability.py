@@ -37,7 +37,7 @@ HARD = [
     ("f0014 field, needs time-step refinement",
      dict(Ca=271.657, B=6.39102, KC=44.3535, L=0.668339, S=0.00245842, rho_ratio=0.529913,
           added_mass="projected"),
-     64, 0.1552, 0.03),
+     64, 0.1610, 0.03),  # n = 128 at solver 1.6 (accuracy limit 0.02 rad: 1920 steps)
     ("f0066 field, needs time-step refinement",
      dict(Ca=669.729, B=22.5442, KC=27.672, L=1.42867, S=0.0192966, rho_ratio=0.631004,
           added_mass="projected"),
@@ -156,11 +156,13 @@ def test_cycle_cap_reports_averages_over_the_last_waves():
 
 def test_non_periodic_blade_figures_are_smooth_in_the_inputs():
     """Stability-map point w0300 never becomes periodic. Over five Ca within +-0.5 %, the
-    10-wave averages of le_dissipation spread by 3.6 % where the last wave alone spreads by
-    14 % (n = 64): the averaged figure is the one a table can interpolate."""
+    10-wave averages of le_dissipation spread by 3.2 % where the last wave alone spreads by
+    19 % (n = 64, 120 steps): the averaged figure is the one a table can interpolate."""
     from blade import _kernel as K
+    # at a fixed step (the accuracy control would move it to 480 steps, where the last wave
+    # scatters less too): the test is about the cycle-cap averages
     base = dict(B=27.3434, KC=108.842, L=4.54773, S=0.022625, rho_ratio=0.398173, n=64,
-                added_mass="projected")
+                added_mass="projected", accuracy_control=False)
     avg, last = [], []
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
