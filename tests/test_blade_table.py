@@ -191,3 +191,25 @@ def test_shipped_table_is_reproducible_by_its_build_command():
         for var, v in zip(T.VARIABLES, vals[:4]):
             assert v == pytest.approx(float(ds[var].values[tuple(idx)]), rel=1e-9), (var, Ca, B,
                                                                                      L, KC)
+
+
+def test_direct_lookup_solves_caches_and_keys_on_settings(tmp_path, monkeypatch):
+    """method="direct" returns the solver's own figure, reads it back from the disk cache on
+    the second call (no solve), and a different setting is a different cache entry."""
+    monkeypatch.setenv("CANOPY_WAVES_CACHE", str(tmp_path))
+    pt = dict(Ca=36.0, B=0.15, L=3.03, KC=20.6)
+    ref = blade.solve(Ca=36.0, B=0.15, KC=20.6, L=3.03, S=0.03, rho_ratio=0.9, n=32).summary
+    got = blade.effective_length(**pt, kind="rms", method="direct", n=32)
+    assert float(got) == pytest.approx(ref["le_rms"], rel=1e-12)
+    assert len(list((tmp_path / "direct").glob("*.json"))) == 1
+
+    import blade.solver as S
+    calls = []
+    monkeypatch.setattr(S, "solve", lambda *a, **k: calls.append(a) or pytest.fail("re-solved"))
+    again = blade.effective_length(**pt, kind="dissipation", method="direct", n=32)
+    assert float(again) == pytest.approx(ref["le_dissipation"], rel=1e-12) and not calls
+    monkeypatch.undo()
+
+    monkeypatch.setenv("CANOPY_WAVES_CACHE", str(tmp_path))
+    blade.effective_length(**pt, kind="rms", method="direct", n=24)
+    assert len(list((tmp_path / "direct").glob("*.json"))) == 2
