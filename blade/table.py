@@ -125,6 +125,10 @@ class TableSpec:
         from .solver import SOLVER_VERSION
         d = asdict(self)
         d.pop("chunk")
+        # axes to 12 digits: numpy releases differ in the last bit of geomspace, which changes
+        # no solve but would change an exact hash
+        for name in ("Ca", "B", "L", "KC"):
+            d[name] = [float(f"{v:.12g}") for v in d[name]]
         if not d["accuracy_control"]:
             d.pop("accuracy_control")  # tables built before the option existed keep their hash
         if d["added_mass"] == "projected":
