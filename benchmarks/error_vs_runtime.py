@@ -115,6 +115,7 @@ def model_seconds(df, a, b):
 
 def run(groups, n, steps, tol, repeats=1, **kw):
     """Solve `repeats` times; values from the last run, time = median of summary['seconds']."""
+    kw.setdefault("grid_control", False)  # the sweep measures each grid as given
     from blade.solver import DivergenceError, solve
     times = []
     s = None

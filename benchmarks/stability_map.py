@@ -14,7 +14,10 @@ Samples
 
 Each point is solved at the settings under test (default: the solver defaults n=128,
 steps_per_period=120, tol=1e-4) and again at twice the resolution (n and steps doubled; or at
---ref-n/--ref-steps/--ref-tol, e.g. to check cheaper settings against a tight reference).
+--ref-n/--ref-steps/--ref-tol, e.g. to check cheaper settings against a tight reference). The
+solver refines the step and the grid by itself where its indicators ask for it; the 2x run has
+those limits quartered too (--ref-limit-scale), so that it is twice as fine where the default run
+was refined as well, rather than landing on the same grid and step.
 Recorded: outcome of each run (converged / cycle_cap / time_limit / diverged = DivergenceError /
 error = any other exception, with its message / nonfinite = a returned result with NaN or inf /
 timeout = the backstop killed the worker), refinements and steps per period actually used,
@@ -64,8 +67,8 @@ PARAMS = ("Ca", "B", "KC", "L", "S", "rho_ratio")
 AGREE_TOL = 0.02
 QUANT = ("le_dissipation", "le_rms", "tip_excursion")
 
-RUN_FIELDS = ("status", "message", "seconds", "refinements", "steps_used", "substeps", "cycles",
-              "newton", "le_dissipation", "le_rms", "tip_excursion")
+RUN_FIELDS = ("status", "message", "seconds", "refinements", "steps_used", "n_used", "substeps",
+              "cycles", "newton", "le_dissipation", "le_rms", "tip_excursion")
 COLUMNS = (["id", "sample", *PARAMS, "in_field", "category", "agree", "rel_diff_diss",
             "rel_diff_rms", "rel_diff_tip", "point_seconds"]
            + [f"{k}_a" for k in RUN_FIELDS] + [f"{k}_b" for k in RUN_FIELDS])
@@ -145,7 +148,8 @@ def _solve_one(p, n, steps, tol, max_seconds, added_mass=None):
         else:
             status = "cycle_cap"
         d.update(status=status, message=msgs[:300], refinements=s["refinements"],
-                 steps_used=s["steps_per_period"], substeps=s.get("substeps", ""),
+                 steps_used=s["steps_per_period"], n_used=s["n"],
+                 substeps=s.get("substeps", ""),
                  cycles=s["cycles"],
                  newton=round(s["newton_iterations_mean"], 3),
                  **{q: float(s[q]) for q in QUANT})
@@ -170,11 +174,26 @@ def _worker(conn, settings):
         try:
             a = _solve_one(p, settings["n"], settings["steps"], settings["tol"],
                            settings["max_seconds"], settings["added_mass"])
-            b = _solve_one(p, settings["ref_n"], settings["ref_steps"], settings["ref_tol"],
-                           4 * settings["max_seconds"], settings["added_mass"])
+            b = _with_limits(settings["ref_limit_scale"], _solve_one, p, settings["ref_n"],
+                             settings["ref_steps"], settings["ref_tol"],
+                             4 * settings["max_seconds"], settings["added_mass"])
             conn.send((pid, a, b, ""))
         except BaseException:  # noqa: BLE001
             conn.send((pid, None, None, traceback.format_exc()[-400:]))
+
+
+def _with_limits(scale, fn, *args):
+    """Run ``fn`` with the solver's accuracy and grid limits scaled by ``scale``: a run twice as
+    fine in time and space has about a quarter of their indicators (O(dt^2) global, |theta_ss|
+    ds^2), so the 2x run of a point the controls refine lands on a finer answer, not on the
+    same grid and step as the default run."""
+    import blade.solver as S
+    keep = S.PREDICTOR_LIMIT, S.GRID_LIMIT
+    S.PREDICTOR_LIMIT, S.GRID_LIMIT = keep[0] * scale, keep[1] * scale
+    try:
+        return fn(*args)
+    finally:
+        S.PREDICTOR_LIMIT, S.GRID_LIMIT = keep
 
 
 # --------------------------------------------------------------------------- parent side
@@ -236,7 +255,7 @@ def sweep(args, csv_path):
         fh.flush()
     settings = dict(n=args.n, steps=args.steps, tol=args.tol, max_seconds=args.max_seconds,
                     ref_n=args.ref_n, ref_steps=args.ref_steps, ref_tol=args.ref_tol,
-                    added_mass=args.added_mass)
+                    added_mass=args.added_mass, ref_limit_scale=args.ref_limit_scale)
     ctx = mp.get_context("spawn")
     nw = max(1, min(args.workers, 2, len(todo)))
 
@@ -463,6 +482,9 @@ def main(argv=None):
     ap.add_argument("--ref-n", type=int, default=None, help="comparison run (default 2 n)")
     ap.add_argument("--ref-steps", type=int, default=None, help="comparison run (default 2 steps)")
     ap.add_argument("--ref-tol", type=float, default=None, help="comparison run (default tol)")
+    ap.add_argument("--ref-limit-scale", type=float, default=0.25,
+                    help="the comparison run's accuracy and grid limits over the solver's "
+                         "(default 1/4: twice as fine in dt and ds)")
     ap.add_argument("--max-seconds", type=float, default=20.0,
                     help="solver wall-time guard of the default run (2x run: 4x this)")
     ap.add_argument("--timeout", type=float, default=300.0, help="backstop per point [s]")

@@ -29,6 +29,9 @@ def _add_solve(sub):
                         "(default, energy-consistent) or the paper's projected acceleration")
     p.add_argument("--n", type=int, default=None, help="segments along the blade")
     p.add_argument("--steps-per-period", type=int, default=None)
+    p.add_argument("--fixed-resolution", action="store_true",
+                   help="solve on exactly --n and --steps-per-period (no accuracy or grid "
+                        "control; failures still refine the step)")
     p.add_argument("--forcing", default=None, help="netCDF file with u(z, phase), w(z, phase) "
                                                    "(dimensional form only); default a sinusoid")
     p.add_argument("--phase-shift", type=float, default=0.0, help="rad, for --forcing")
@@ -42,6 +45,8 @@ def _cmd_solve(a):
     from . import solver, forcing
     from ._io import write_netcdf
     kw = {"CD": a.CD, "CM": a.CM, "CF": a.CF, "added_mass": a.added_mass}
+    if a.fixed_resolution:
+        kw["accuracy_control"] = False
     if a.n:
         kw["n"] = a.n
     if a.steps_per_period:

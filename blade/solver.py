@@ -21,7 +21,9 @@ from ._validate import require_positive
 
 SOLVER_VERSION = "1.6"   # 1.2 warm start, subharmonic states; 1.3 cap averages; 1.4 cap means,
 #                           not envelopes; 1.5 damped (inelastic) bed contact; 1.6 added mass on
-#                           the rate of change of the normal relative velocity by default
+#                           the rate of change of the normal relative velocity by default.
+#  The limits of the accuracy and grid controls below are not part of the version: tables are
+#  built without the controls (same answers), and the direct-lookup cache keys carry them.
 
 #: added-mass forms: the factor of the rotation term -theta_t u_t in the kernel
 ADDED_MASS_FORMS = {"rate": 1.0, "projected": 0.0}
@@ -40,9 +42,22 @@ MAX_REFINEMENTS = 3
 #: Calibrated in docs/numerics.md: laboratory blades stay below 6e-3 rad even at 60 steps
 #: (le error <= 0.3 %); very flexible low-KC blades (Ca ~ 3e3, KC 6-10) show 0.024-0.035 rad at
 #: 240 steps with le 10-13 % off, and land within 1-2 % of 960 steps at 480. (0.1 until 1.6
-#: let those through: 7 of the 9 field points of the map that disagreed with the 2x run.)
-PREDICTOR_LIMIT = 0.02
-MAX_STEPS_PER_PERIOD = 1920
+#: let those through: 7 of the 9 field points of the map that disagreed with the 2x run.) At
+#: 0.02, four field points stayed 2.0-2.4 % off a run twice as fine with quartered limits
+#: (f0084, f0111, w0174, w0014); at 0.01 they are 0.2-1.2 % off it.
+PREDICTOR_LIMIT = 0.01
+#: the accuracy control refines the step up to this multiple of the requested steps per period
+#: (120 -> 7680). At 1920 (the cap until 1.6) a Ca 1.5e5 field blade still showed 0.1 rad and
+#: its le_dissipation changed by 25 % from 1920 to 3840 steps (docs/numerics.md).
+MAX_STEP_FACTOR = 64
+#: grid control: a result whose bend angle theta_{i+1} - theta_i changes between neighbouring
+#: segments by more than this [rad] anywhere in the last cycle (|theta_ss| ds^2: the bending
+#: layer of a very flexible blade is a few segments thin) is solved again on a grid twice as
+#: fine, up to MAX_GRID_REFINEMENTS times. Calibrated on the stability map's Ca > 3e4 field
+#: points (docs/numerics.md): 0.25-0.35 rad at n = 128 with le 1.3-7 % off, 0.6 rad with 30 %;
+#: below 0.07 rad every case checked is within 1 % of a grid twice as fine.
+GRID_LIMIT = 0.1
+MAX_GRID_REFINEMENTS = 3
 #: a run that reaches the cycle cap without a periodic state reports averages over this many
 #: last waves (fewer if the run was shorter). Longer windows average out more of a wandering
 #: response but take in more of a slow transient (30 waves put a slowly settling field blade
@@ -54,10 +69,13 @@ AVERAGE_CYCLES = 10
 #: discretisation difference (2-3 periods instead of ~10). A coarse stage stops at
 #: WARM_STAGE_TOL_FACTOR x tol. Any stage that does not end cleanly drops the warm start and
 #: the run starts from rest on the fine grid, as without it. See docs/performance.md.
+#: (10 x tol instead of 3 x: a coarse stage only has to be near the state the finer grid
+#: settles to; on the lab and seagrass blades at n = 128 and 512 this saves 0-10 % of the time,
+#: the finer grid needs no more periods, and the results move by < 1e-5.)
 WARM_START_MIN_N = 128
 WARM_START_COARSEST = 32
 WARM_START_FACTOR = 4
-WARM_STAGE_TOL_FACTOR = 3.0
+WARM_STAGE_TOL_FACTOR = 10.0
 #: a coarse stage that has not settled by then signals a hard case: start from rest instead
 WARM_STAGE_MAX_CYCLES = 30
 
@@ -181,7 +199,8 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
           max_cycles=DEFAULT_MAX_CYCLES, ramp_cycles=1, newton_tol=DEFAULT_NEWTON_TOL,
           max_newton=DEFAULT_MAX_NEWTON, theta0=None, still_water=False, adapt=True,
           max_seconds=None, bed_gap=0.0, accuracy_control=True, warm_start=True,
-          max_refinements=MAX_REFINEMENTS, added_mass=DEFAULT_ADDED_MASS) -> BladeResult:
+          max_refinements=MAX_REFINEMENTS, added_mass=DEFAULT_ADDED_MASS,
+          grid_control=True) -> BladeResult:
     """Solve the Luhar & Nepf (2016) dynamic blade model to a periodic steady state.
 
     Parameters
@@ -236,11 +255,20 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
         Wall-time guard: a run that would exceed it stops with ``converged = False``.
     accuracy_control : bool
         Rerun with more steps per period when the predictor error shows the step cannot resolve
-        the motion (fast flips of very flexible blades), up to 1920 steps per period. If the
-        refined run then fails (a whip the coarse step had damped out), the requested step is
-        used without the control and the result is flagged (``accuracy_fallback``) with a
-        warning. The summary reports ``steps_per_period`` actually used and ``predictor_error``
-        (largest per-step correction of the last cycle, rad).
+        the motion (fast flips of very flexible blades), up to 64 times the requested steps
+        per period (``MAX_STEP_FACTOR``). If the refined run then fails (a whip the coarse
+        step had damped out), the requested step is used without the control and the result
+        is flagged (``accuracy_fallback``) with a warning. The summary reports
+        ``steps_per_period`` actually used and ``predictor_error`` (largest per-step correction
+        of the last cycle, rad).
+    grid_control : bool
+        With ``accuracy_control``: solve again on a grid twice as fine (up to 3 times, from the
+        coarser grid's periodic state and step) while the bend angle changes by more than
+        ``GRID_LIMIT`` = 0.1 rad between neighbouring segments (``curvature_jump`` in the
+        summary, ``|theta_ss| ds^2``): the thin bending layer of a very flexible blade
+        (Ca >~ 3e4). The summary reports ``n`` used, ``n_requested`` and
+        ``grid_refinements``; the returned time series is on the grid used. A refinement that
+        fails or meets the wall-time guard keeps the coarser result, with a warning.
     bed_gap : float
         Height of the blade base above the bed, over blade length (default 0: the blade grows
         from the bed). The bed is a stiff penalty surface; a blade pushed over lies on it.
@@ -271,6 +299,92 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
     -------
     BladeResult
     """
+    kwargs = dict(CD=CD, CM=CM, CF=CF, forcing=forcing, tol=tol, max_cycles=max_cycles,
+                  ramp_cycles=ramp_cycles, newton_tol=newton_tol, max_newton=max_newton,
+                  theta0=theta0, still_water=still_water, adapt=adapt, max_seconds=max_seconds,
+                  bed_gap=bed_gap, accuracy_control=accuracy_control, warm_start=warm_start,
+                  max_refinements=max_refinements, added_mass=added_mass)
+    groups = (Ca, B, KC, L, S, rho_ratio)
+    max_steps = MAX_STEP_FACTOR * int(steps_per_period)
+    try:
+        res, caught = _caught(_solve_on_grid, *groups, n=n, steps_per_period=steps_per_period,
+                              max_steps=max_steps, **kwargs)
+    except DivergenceError as e:
+        for w in e.caught_warnings:
+            warnings.warn(w.message, w.category, stacklevel=2)
+        raise
+    grid_refinements = 0
+    if grid_control and accuracy_control and theta0 is None and not still_water:
+        seconds = res.summary["seconds"]
+        while res.summary["curvature_jump"] > GRID_LIMIT \
+                and grid_refinements < MAX_GRID_REFINEMENTS:
+            if max_seconds is not None and seconds >= max_seconds:
+                break
+            budget = None if max_seconds is None else max_seconds - seconds
+            try:
+                # at the step the coarser grid needed (the control then only has to check
+                # it) and from its periodic state (the finer grid only settles the difference)
+                fine, fine_caught = _caught(
+                    _solve_on_grid, *groups, n=2 * res.summary["n"],
+                    steps_per_period=res.summary["steps_per_period"], max_steps=max_steps,
+                    warm_levels=regrid_angles(res.theta[-4:], 2 * res.summary["n"])
+                    if warm_start else None, **{**kwargs, "max_seconds": budget})
+            except DivergenceError as e:
+                caught.append(warnings.WarningMessage(
+                    f"blade solver: the grid refinement to n = {2 * res.summary['n']} failed "
+                    f"({e}); the result on n = {res.summary['n']} is kept", RuntimeWarning,
+                    __file__, 0))
+                break
+            seconds += fine.summary["seconds"]
+            if fine.summary["stopped_by"] == "wall_time":
+                caught.append(warnings.WarningMessage(
+                    f"blade solver: the wall-time guard stopped the grid refinement to n = "
+                    f"{fine.summary['n']}; the result on n = {res.summary['n']} is kept",
+                    RuntimeWarning, __file__, 0))
+                break
+            # the work before the final run, as the warm-start stages: grid x periods
+            done = f"{res.summary['n']}x{res.summary['cycles']}"
+            fine.summary["warm_start"] = ",".join(x for x in (res.summary["warm_start"], done) if x)
+            fine.summary["coarse_cycles"] = res.summary["coarse_cycles"] + res.summary["cycles"]
+            fine.summary["accuracy_refinements"] += res.summary["accuracy_refinements"]
+            res, caught = fine, fine_caught
+            grid_refinements += 1
+        res.summary["seconds"] = seconds
+        if res.summary["curvature_jump"] > GRID_LIMIT:
+            caught.append(warnings.WarningMessage(
+                f"blade solver could not resolve the bending of this blade on n = "
+                f"{res.summary['n']} segments (bend angle changes by "
+                f"{res.summary['curvature_jump']:.3g} rad > {GRID_LIMIT} rad between neighbouring "
+                f"segments; Ca={Ca:g}, L={L:g}): the result may carry a grid error of several "
+                "percent", RuntimeWarning, __file__, 0))
+    res.summary["grid_refinements"] = grid_refinements
+    res.summary["n_requested"] = int(n)
+    for w in caught:
+        warnings.warn(w.message, w.category, stacklevel=2)
+    return res
+
+
+def _caught(fn, *args, **kwargs):
+    """Run ``fn`` keeping its warnings, to be issued only for the result that is returned (a
+    run superseded by a finer grid should not warn about its own shortcomings)."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            out = fn(*args, **kwargs)
+        except DivergenceError as e:
+            e.caught_warnings = list(caught)
+            raise
+    return out, list(caught)
+
+
+def _solve_on_grid(Ca, B, KC, L, S, rho_ratio, *, CD, CM, CF, n, steps_per_period, forcing,
+                   tol, max_cycles, ramp_cycles, newton_tol, max_newton, theta0, still_water,
+                   adapt, max_seconds, bed_gap, accuracy_control, warm_start, max_refinements,
+                   added_mass, max_steps, warm_levels=None) -> BladeResult:
+    """:func:`solve` on one grid of ``n`` segments (time-step control and failure refinements
+    only; the step refined up to ``max_steps`` per period). ``warm_levels``: the last four
+    angle levels of a periodic state at this step, already on this grid, to start from instead
+    of the coarse-grid start-up."""
     Ca, B, KC, L, S, rho_ratio = check_groups(Ca, B, KC, L, S, rho_ratio)
     if KC * L < 2 * math.pi:
         # KC L = (2 pi A_w / b)(l / A_w) = 2 pi l / b
@@ -315,12 +429,14 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
     t_start = time.perf_counter()
     physics = (Ca, B, KC, L, S, rho_ratio, cd, cm, cf, forcing, ADDED_MASS_FORMS[added_mass])
     warm, stages = None, []
-    if warm_start and theta0 is None and not still_water and n >= WARM_START_MIN_N:
+    if warm_levels is not None:
+        warm, stages = np.ascontiguousarray(warm_levels), []
+    elif warm_start and theta0 is None and not still_water and n >= WARM_START_MIN_N:
         warm, stages = _coarse_start(n, steps, int(max_cycles), float(ramp_cycles), tol,
                                      newton_tol, int(max_newton), physics, max_seconds, t_start,
                                      bed_gap)
     while True:
-        limit = PREDICTOR_LIMIT if (control and steps < MAX_STEPS_PER_PERIOD) else 0.0
+        limit = PREDICTOR_LIMIT if (control and steps < max_steps) else 0.0
         out = _run(n, steps, int(max_cycles), 0.0 if warm is not None else float(ramp_cycles),
                    tol, newton_tol, int(max_newton), *physics,
                    warm[3] if warm is not None else th0, still_water, max_seconds, t_start,
@@ -339,7 +455,7 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
             # the indicator scales about like dt at such events: jump straight to enough steps
             err = float(out[10][max(cycles - 1, 0), K.CYC_PRED])
             factor = 2 ** max(1, math.ceil(math.log2(err / PREDICTOR_LIMIT)))
-            steps = min(steps * factor, MAX_STEPS_PER_PERIOD)
+            steps = min(steps * factor, max_steps)
             accuracy_refinements += 1
             continue
         failed = status in (K.DIVERGED, K.NEWTON_FAILED, K.THROUGH_BED)
@@ -553,6 +669,9 @@ def _result(out, params, forcing, n, steps, refinements, seconds, status, still_
         "tip_excursion": float(L * tip_range / 2.0),
         "cycles": int(cycles),
         "converged": bool(converged),
+        # why the run stopped: a periodic state, the cycle cap, or the wall-time guard
+        "stopped_by": {K.OK: "periodic", K.CYCLE_CAP: "cycle_cap",
+                       K.TIME_LIMIT: "wall_time"}.get(status, "periodic"),
         "period_multiple": period,
         "averaged_cycles": window,
         "seconds": float(seconds),
@@ -563,6 +682,9 @@ def _result(out, params, forcing, n, steps, refinements, seconds, status, still_
         "newton_iterations_max": int(newton_max),
         "substeps": int(substeps),
         "predictor_error": float(cyc[max(ncyc - 1, 0), K.CYC_PRED]),
+        # grid-error indicator: largest change of the bend angle between neighbouring segments
+        # over the last cycle, |theta_ss| ds^2 [rad]
+        "curvature_jump": float(np.max(np.abs(np.diff(th, 2, axis=-1)))) if n >= 3 else 0.0,
         "added_mass": params["added_mass"],
     }
     if still_water:

@@ -612,7 +612,7 @@ def _cache_dir():
 
 def _direct(ca, b, l_, kc, var, S=None, rho_ratio=None, **solve_kwargs):
     """Solve each point (cached on disk by its inputs and the solver settings)."""
-    from .solver import solve, SOLVER_VERSION, PREDICTOR_LIMIT
+    from .solver import solve, SOLVER_VERSION, PREDICTOR_LIMIT, GRID_LIMIT, MAX_STEP_FACTOR
     S = 0.03 if S is None else S
     rho_ratio = 0.9 if rho_ratio is None else rho_ratio
     out = np.empty(ca.size)
@@ -620,8 +620,8 @@ def _direct(ca, b, l_, kc, var, S=None, rho_ratio=None, **solve_kwargs):
     for i in range(ca.size):
         key = json.dumps({"Ca": ca[i], "B": b[i], "L": l_[i], "KC": kc[i], "S": S,
                           "rho_ratio": rho_ratio, "v": SOLVER_VERSION,
-                          # the accuracy limit moves the answer of a controlled solve
-                          "limit": PREDICTOR_LIMIT,
+                          # the control limits move the answer of a controlled solve
+                          "limits": [PREDICTOR_LIMIT, GRID_LIMIT, MAX_STEP_FACTOR],
                           **{k: repr(v) for k, v in sorted(solve_kwargs.items())}}, sort_keys=True)
         f = cache / (hashlib.sha256(key.encode()).hexdigest()[:24] + ".json")
         summary = None

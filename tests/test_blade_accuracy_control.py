@@ -5,7 +5,7 @@ import warnings
 import pytest
 
 import blade
-from blade.solver import PREDICTOR_LIMIT
+from blade.solver import GRID_LIMIT, PREDICTOR_LIMIT, DivergenceError
 
 # stability-map point f0039: Ca 3.5e4, L 0.37, laid flat and turned over every half wave
 FIELD = dict(Ca=34930.3, B=4.10438, KC=144.329, L=0.367341, S=0.159956, rho_ratio=1.03995)
@@ -24,7 +24,7 @@ def test_field_blade_is_refined_to_the_converged_answer():
         warnings.simplefilter("ignore", RuntimeWarning)
         coarse = blade.solve(**FIELD, n=64, accuracy_control=False).summary
         ref = blade.solve(**FIELD, n=64, steps_per_period=1920, accuracy_control=False).summary
-        auto = blade.solve(**FIELD, n=64).summary
+        auto = blade.solve(**FIELD, n=64, grid_control=False).summary
     assert coarse["predictor_error"] > 0.1            # the indicator sees the problem
     assert abs(coarse["le_dissipation"] / ref["le_dissipation"] - 1) > 0.01
     assert auto["steps_per_period"] >= 480 and auto["accuracy_refinements"] >= 1
@@ -46,4 +46,67 @@ def test_seagrass_blade_is_resolved_at_the_default_step():
 def test_resolved_case_is_left_alone():
     s = blade.solve(**HDPE20, n=64).summary
     assert s["steps_per_period"] == 120 and s["accuracy_refinements"] == 0
+    assert s["n"] == 64 and s["grid_refinements"] == 0 and s["curvature_jump"] < 0.01
     assert s["predictor_error"] < 0.01
+
+
+# stability-map point w0014: Ca 1.2e5, laid over with a bending layer a few segments thin
+W0014 = dict(Ca=121139.0, B=30.3206, KC=7.4346, L=3.3276, S=0.19732, rho_ratio=0.64692)
+
+
+def test_thin_bending_layer_is_refined_in_space():
+    """On the default 128 segments the bend angle of w0014 changes by 0.35 rad between
+    neighbouring segments and le_dissipation is 10 % below that on 1024; the grid control must
+    refine by itself (to 512, where the change is 0.04 rad) and land within 3 % of the
+    1024-segment, 1920-step reference (the rest is the time error at 960 steps, ~2 %)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        fixed = blade.solve(**W0014, grid_control=False).summary
+        auto = blade.solve(**W0014).summary
+        ref = blade.solve(**W0014, n=1024, steps_per_period=1920,
+                          accuracy_control=False).summary
+    assert fixed["n"] == 128 and fixed["curvature_jump"] > GRID_LIMIT
+    assert abs(fixed["le_dissipation"] / ref["le_dissipation"] - 1) > 0.05
+    assert auto["n_requested"] == 128 and auto["n"] == 512 and auto["grid_refinements"] == 2
+    assert auto["curvature_jump"] <= GRID_LIMIT and auto["converged"] and ref["converged"]
+    assert auto["le_dissipation"] == pytest.approx(ref["le_dissipation"], rel=0.03)
+    assert auto["le_rms"] == pytest.approx(ref["le_rms"], rel=0.03)
+    # the work on the coarser grids is accounted for
+    assert "128x" in auto["warm_start"] and "256x" in auto["warm_start"]
+
+
+def test_failed_grid_refinement_keeps_the_coarser_result_and_says_so(monkeypatch):
+    import blade.solver as S
+    real = S._solve_on_grid
+
+    def failing_on_fine_grids(*a, n, **k):
+        if n > 128:
+            raise DivergenceError("stand-in failure", time=0.0, cycle=1, params={})
+        return real(*a, n=n, **k)
+    monkeypatch.setattr(S, "_solve_on_grid", failing_on_fine_grids)
+    with pytest.warns(RuntimeWarning) as rec:
+        s = blade.solve(**W0014).summary
+    msgs = [str(w.message) for w in rec]
+    assert any("grid refinement to n = 256 failed" in m for m in msgs)
+    assert any("could not resolve the bending of this blade on n = 128" in m for m in msgs)
+    assert s["n"] == 128 and s["grid_refinements"] == 0 and s["converged"]
+
+
+def test_cli_solve_json_reports_the_resolution_used(capsys):
+    """`blade solve --json` prints the summary of blade.solve; --fixed-resolution keeps the
+    grid and step as given (w0014 stays on 128 segments and 120 steps)."""
+    import json
+
+    from blade.cli import main
+    args = ["solve", "--Ca", "121139", "--B", "30.3206", "--KC", "7.4346", "--L", "3.3276",
+            "--S", "0.19732", "--rho-ratio", "0.64692", "--json"]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        assert main(args + ["--fixed-resolution"]) == 0
+        fixed = json.loads(capsys.readouterr().out)
+        assert main(args) == 0
+        auto = json.loads(capsys.readouterr().out)
+    assert (fixed["n"], fixed["steps_per_period"], fixed["grid_refinements"]) == (128, 120, 0)
+    assert auto["n"] == 512 and auto["n_requested"] == 128
+    assert auto["le_dissipation"] == pytest.approx(
+        blade.solve(**W0014).summary["le_dissipation"], rel=1e-12)

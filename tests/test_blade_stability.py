@@ -37,7 +37,7 @@ HARD = [
     ("f0014 field, needs time-step refinement",
      dict(Ca=271.657, B=6.39102, KC=44.3535, L=0.668339, S=0.00245842, rho_ratio=0.529913,
           added_mass="projected"),
-     64, 0.1610, 0.03),  # n = 128 at solver 1.6 (accuracy limit 0.02 rad: 1920 steps)
+     64, 0.1665, 0.03),  # n = 128 at solver 1.6 (accuracy limit 0.01 rad: 7680 steps)
     ("f0066 field, needs time-step refinement",
      dict(Ca=669.729, B=22.5442, KC=27.672, L=1.42867, S=0.0192966, rho_ratio=0.631004,
           added_mass="projected"),

@@ -70,8 +70,9 @@ def test_warm_start_dropped_when_the_fine_grid_needs_accuracy_control():
     case = dict(Ca=121139.0, B=30.3206, KC=7.4346, L=3.3276, S=0.19732, rho_ratio=0.64692)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
-        warm = blade.solve(**case, n=128).summary
-        cold = blade.solve(**case, n=128, warm_start=False).summary
+        # on the requested grid only (the grid control would refine this blade to n = 512)
+        warm = blade.solve(**case, n=128, grid_control=False).summary
+        cold = blade.solve(**case, n=128, warm_start=False, grid_control=False).summary
     assert "dropped" in warm["warm_start"]
     assert warm["steps_per_period"] == cold["steps_per_period"] > 120
     for k in KEYS:
