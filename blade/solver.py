@@ -223,7 +223,8 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
         (:mod:`blade.coefficients`): ``C_D = max(10 KC^(-1/3), 1.95)``, ``C_M(KC)`` flat-plate fit,
         ``C_F = 0.1``.
     n : int
-        Number of blade segments (grid points along ``s``).
+        Number of blade segments (grid points along ``s``); the grid control may solve on a
+        finer grid (``grid_control``; the summary's ``n`` is the grid used).
     steps_per_period : int
         Time steps per wave period (the solver doubles it by itself if a run fails).
     forcing : blade.forcing.Forcing, optional
