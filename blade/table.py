@@ -92,9 +92,10 @@ class TableSpec:
     max_cycles: int = 40
     CF: float = 0.1
     CM: float | None = None  # None: the KC law of blade.coefficients
-    #: rerun points whose predictor error shows an unresolved fast motion with more steps (the
-    #: single-solve default). Off for the shipped table (built before it existed); on makes the
-    #: large-Ca entries accurate at several times the build cost (docs/tables.md).
+    #: rerun points whose predictor error shows an unresolved fast motion with more steps, and
+    #: points whose bending layer the grid does not resolve on finer grids (the single-solve
+    #: default). Off for the shipped table (built before it existed); on makes the large-Ca
+    #: entries accurate at several times the build cost (docs/tables.md).
     accuracy_control: bool = False
     #: step doublings after a failure (the single-solve default is 3). In a sample of 800 grid
     #: points they rescued 1, at a fifth of the build time (a failure costs 1 + 2 + 4 + 8 runs)
@@ -122,7 +123,7 @@ class TableSpec:
 
     def fingerprint(self):
         """Hash of everything that changes the values (not the chunking)."""
-        from .solver import SOLVER_VERSION
+        from .solver import SOLVER_VERSION, PREDICTOR_LIMIT, GRID_LIMIT, MAX_STEP_FACTOR
         d = asdict(self)
         d.pop("chunk")
         # axes to 12 digits: numpy releases differ in the last bit of geomspace, which changes
@@ -131,6 +132,9 @@ class TableSpec:
             d[name] = [float(f"{v:.12g}") for v in d[name]]
         if not d["accuracy_control"]:
             d.pop("accuracy_control")  # tables built before the option existed keep their hash
+        else:
+            # with the controls (time step and grid), their limits move the values
+            d["control_limits"] = [PREDICTOR_LIMIT, GRID_LIMIT, MAX_STEP_FACTOR]
         if d["added_mass"] == "projected":
             d.pop("added_mass")        # likewise
         d["solver_version"] = SOLVER_VERSION
