@@ -58,6 +58,12 @@ MAX_STEP_FACTOR = 64
 #: below 0.07 rad every case checked is within 1 % of a grid twice as fine.
 GRID_LIMIT = 0.1
 MAX_GRID_REFINEMENTS = 3
+
+
+def control_limits():
+    """The limits of the accuracy and grid controls, which move the answer of a controlled
+    solve (cache keys and table fingerprints carry them; ``SOLVER_VERSION`` does not)."""
+    return [PREDICTOR_LIMIT, GRID_LIMIT, MAX_STEP_FACTOR]
 #: a run that reaches the cycle cap without a periodic state reports averages over this many
 #: last waves (fewer if the run was shorter). Longer windows average out more of a wandering
 #: response but take in more of a slow transient (30 waves put a slowly settling field blade
@@ -310,8 +316,8 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
     try:
         res, caught = _caught(_solve_on_grid, *groups, n=n, steps_per_period=steps_per_period,
                               max_steps=max_steps, **kwargs)
-    except DivergenceError as e:
-        for w in e.caught_warnings:
+    except Exception as e:
+        for w in getattr(e, "caught_warnings", ()):
             warnings.warn(w.message, w.category, stacklevel=2)
         raise
     grid_refinements = 0
@@ -331,17 +337,15 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
                     warm_levels=regrid_angles(res.theta[-4:], 2 * res.summary["n"])
                     if warm_start else None, **{**kwargs, "max_seconds": budget})
             except DivergenceError as e:
-                caught.append(warnings.WarningMessage(
+                caught.append(_runtime_warning(
                     f"blade solver: the grid refinement to n = {2 * res.summary['n']} failed "
-                    f"({e}); the result on n = {res.summary['n']} is kept", RuntimeWarning,
-                    __file__, 0))
+                    f"({e}); the result on n = {res.summary['n']} is kept"))
                 break
             seconds += fine.summary["seconds"]
             if fine.summary["stopped_by"] == "wall_time":
-                caught.append(warnings.WarningMessage(
+                caught.append(_runtime_warning(
                     f"blade solver: the wall-time guard stopped the grid refinement to n = "
-                    f"{fine.summary['n']}; the result on n = {res.summary['n']} is kept",
-                    RuntimeWarning, __file__, 0))
+                    f"{fine.summary['n']}; the result on n = {res.summary['n']} is kept"))
                 break
             # the work before the final run, as the warm-start stages: grid x periods
             done = f"{res.summary['n']}x{res.summary['cycles']}"
@@ -352,12 +356,12 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
             grid_refinements += 1
         res.summary["seconds"] = seconds
         if res.summary["curvature_jump"] > GRID_LIMIT:
-            caught.append(warnings.WarningMessage(
+            caught.append(_runtime_warning(
                 f"blade solver could not resolve the bending of this blade on n = "
                 f"{res.summary['n']} segments (bend angle changes by "
                 f"{res.summary['curvature_jump']:.3g} rad > {GRID_LIMIT} rad between neighbouring "
                 f"segments; Ca={Ca:g}, L={L:g}): the result may carry a grid error of several "
-                "percent", RuntimeWarning, __file__, 0))
+                "percent"))
     res.summary["grid_refinements"] = grid_refinements
     res.summary["n_requested"] = int(n)
     for w in caught:
@@ -367,15 +371,21 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
 
 def _caught(fn, *args, **kwargs):
     """Run ``fn`` keeping its warnings, to be issued only for the result that is returned (a
-    run superseded by a finer grid should not warn about its own shortcomings)."""
+    run superseded by a finer grid should not warn about its own shortcomings). An exception
+    carries them as ``caught_warnings``."""
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
             out = fn(*args, **kwargs)
-        except DivergenceError as e:
+        except Exception as e:
             e.caught_warnings = list(caught)
             raise
     return out, list(caught)
+
+
+def _runtime_warning(message):
+    """A RuntimeWarning to be issued later with the others of :func:`_caught`."""
+    return warnings.WarningMessage(message, RuntimeWarning, __file__, 0)
 
 
 def _solve_on_grid(Ca, B, KC, L, S, rho_ratio, *, CD, CM, CF, n, steps_per_period, forcing,

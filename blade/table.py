@@ -123,7 +123,7 @@ class TableSpec:
 
     def fingerprint(self):
         """Hash of everything that changes the values (not the chunking)."""
-        from .solver import SOLVER_VERSION, PREDICTOR_LIMIT, GRID_LIMIT, MAX_STEP_FACTOR
+        from .solver import SOLVER_VERSION, control_limits
         d = asdict(self)
         d.pop("chunk")
         # axes to 12 digits: numpy releases differ in the last bit of geomspace, which changes
@@ -134,7 +134,7 @@ class TableSpec:
             d.pop("accuracy_control")  # tables built before the option existed keep their hash
         else:
             # with the controls (time step and grid), their limits move the values
-            d["control_limits"] = [PREDICTOR_LIMIT, GRID_LIMIT, MAX_STEP_FACTOR]
+            d["control_limits"] = control_limits()
         if d["added_mass"] == "projected":
             d.pop("added_mass")        # likewise
         d["solver_version"] = SOLVER_VERSION
@@ -616,7 +616,7 @@ def _cache_dir():
 
 def _direct(ca, b, l_, kc, var, S=None, rho_ratio=None, **solve_kwargs):
     """Solve each point (cached on disk by its inputs and the solver settings)."""
-    from .solver import solve, SOLVER_VERSION, PREDICTOR_LIMIT, GRID_LIMIT, MAX_STEP_FACTOR
+    from .solver import solve, SOLVER_VERSION, control_limits
     S = 0.03 if S is None else S
     rho_ratio = 0.9 if rho_ratio is None else rho_ratio
     out = np.empty(ca.size)
@@ -625,7 +625,7 @@ def _direct(ca, b, l_, kc, var, S=None, rho_ratio=None, **solve_kwargs):
         key = json.dumps({"Ca": ca[i], "B": b[i], "L": l_[i], "KC": kc[i], "S": S,
                           "rho_ratio": rho_ratio, "v": SOLVER_VERSION,
                           # the control limits move the answer of a controlled solve
-                          "limits": [PREDICTOR_LIMIT, GRID_LIMIT, MAX_STEP_FACTOR],
+                          "limits": control_limits(),
                           **{k: repr(v) for k, v in sorted(solve_kwargs.items())}}, sort_keys=True)
         f = cache / (hashlib.sha256(key.encode()).hexdigest()[:24] + ".json")
         summary = None
