@@ -16,16 +16,17 @@ Each point is solved at the settings under test (default: the solver defaults n=
 steps_per_period=120, tol=1e-4) and again at twice the resolution (n and steps doubled; or at
 --ref-n/--ref-steps/--ref-tol, e.g. to check cheaper settings against a tight reference). The
 solver refines the step and the grid by itself where its indicators ask for it; the 2x run has
-those limits quartered too (--ref-limit-scale), so that it is twice as fine where the default run
-was refined as well, rather than landing on the same grid and step.
+those limits (predictor, grid and time-error) quartered too (--ref-limit-scale), so that it is
+twice as fine where the default run was refined as well, rather than landing on the same grid
+and step.
 Recorded: outcome of each run (converged / cycle_cap / time_limit / diverged = DivergenceError /
 error = any other exception, with its message / nonfinite = a returned result with NaN or inf /
 timeout = the backstop killed the worker), refinements and steps per period actually used,
 cycles, Newton iterations per step, time, le_dissipation, le_rms, tip_excursion, and whether
 le_dissipation and le_rms agree within 2 % between the two runs.
 
-Guards: every solve gets ``max_seconds`` (--max-seconds, default 20 s for the default run and 4x
-that for the doubled run); as a backstop each point runs in a worker process that the parent
+Guards: every solve gets ``max_seconds`` (--max-seconds, default 40 s for the default run and 4x
+that for the doubled run; a Ca 1.5e5 field blade takes 38 s to its time-converged answer); as a backstop each point runs in a worker process that the parent
 kills (by its pid) when the point exceeds --timeout seconds (default 300); the point is recorded
 as ``timeout`` and a fresh worker takes over. Two workers at most (--workers).
 
@@ -65,10 +66,11 @@ FIELD = dict(Ca=(10.0, 160000.0), B=(1.0, 170.0), KC=(6.0, 1000.0), L=(0.2, 70.0
 B_ZERO_FRACTION = 1.0 / 12.0
 PARAMS = ("Ca", "B", "KC", "L", "S", "rho_ratio")
 AGREE_TOL = 0.02
+TIME_ERROR_LIMIT = 0.005   # blade.solver.TIME_ERROR_LIMIT (not imported: --summary-only needs no solver)
 QUANT = ("le_dissipation", "le_rms", "tip_excursion")
 
-RUN_FIELDS = ("status", "message", "seconds", "refinements", "steps_used", "n_used", "substeps",
-              "cycles", "newton", "le_dissipation", "le_rms", "tip_excursion")
+RUN_FIELDS = ("status", "message", "seconds", "refinements", "steps_used", "n_used", "time_error",
+              "substeps", "cycles", "newton", "le_dissipation", "le_rms", "tip_excursion")
 COLUMNS = (["id", "sample", *PARAMS, "in_field", "category", "agree", "rel_diff_diss",
             "rel_diff_rms", "rel_diff_tip", "point_seconds"]
            + [f"{k}_a" for k in RUN_FIELDS] + [f"{k}_b" for k in RUN_FIELDS])
@@ -149,6 +151,7 @@ def _solve_one(p, n, steps, tol, max_seconds, added_mass=None):
             status = "cycle_cap"
         d.update(status=status, message=msgs[:300], refinements=s["refinements"],
                  steps_used=s["steps_per_period"], n_used=s["n"],
+                 time_error=s.get("time_error", ""),
                  substeps=s.get("substeps", ""),
                  cycles=s["cycles"],
                  newton=round(s["newton_iterations_mean"], 3),
@@ -188,12 +191,15 @@ def _with_limits(scale, fn, *args):
     ds^2), so the 2x run of a point the controls refine lands on a finer answer, not on the
     same grid and step as the default run."""
     import blade.solver as S
-    keep = S.PREDICTOR_LIMIT, S.GRID_LIMIT
-    S.PREDICTOR_LIMIT, S.GRID_LIMIT = keep[0] * scale, keep[1] * scale
+    names = ("PREDICTOR_LIMIT", "GRID_LIMIT", "TIME_ERROR_LIMIT")
+    keep = {k: getattr(S, k) for k in names}
+    for k in names:
+        setattr(S, k, keep[k] * scale)
     try:
         return fn(*args)
     finally:
-        S.PREDICTOR_LIMIT, S.GRID_LIMIT = keep
+        for k in names:
+            setattr(S, k, keep[k])
 
 
 # --------------------------------------------------------------------------- parent side
@@ -362,6 +368,13 @@ def report(csv_path, png_path, settings_label):
     print(f"\nrefinements used by the default run (converged points, {len(conv)}): " +
           ", ".join(f"{int(k)}x: {int(v)}" for k, v in
                     pd.to_numeric(conv.refinements_a).value_counts().sort_index().items()))
+    if "time_error_a" in conv:  # CSVs before the time-step check have no such column
+        te = pd.to_numeric(conv.time_error_a, errors="coerce").dropna()
+        if len(te):
+            print(f"time-step check (default runs whose step the control refined): {len(te)} "
+                  f"runs; estimated le error median {100 * te.median():.2g} %, max "
+                  f"{100 * te.max():.2g} %; above {100 * TIME_ERROR_LIMIT:g} %: "
+                  f"{int((te > TIME_ERROR_LIMIT).sum())}")
     secs = pd.to_numeric(df.seconds_a, errors="coerce")
     secb = pd.to_numeric(df.seconds_b, errors="coerce")
     print(f"time per default run: median {secs.median():.3f} s, 90 % {secs.quantile(.9):.3f} s, "
@@ -483,9 +496,10 @@ def main(argv=None):
     ap.add_argument("--ref-steps", type=int, default=None, help="comparison run (default 2 steps)")
     ap.add_argument("--ref-tol", type=float, default=None, help="comparison run (default tol)")
     ap.add_argument("--ref-limit-scale", type=float, default=0.25,
-                    help="the comparison run's accuracy and grid limits over the solver's "
+                    help="the comparison run's predictor, grid and time-error limits over the "
+                         "solver's "
                          "(default 1/4: twice as fine in dt and ds)")
-    ap.add_argument("--max-seconds", type=float, default=20.0,
+    ap.add_argument("--max-seconds", type=float, default=40.0,
                     help="solver wall-time guard of the default run (2x run: 4x this)")
     ap.add_argument("--timeout", type=float, default=300.0, help="backstop per point [s]")
     ap.add_argument("--workers", type=int, default=2)

@@ -58,12 +58,26 @@ MAX_STEP_FACTOR = 64
 #: below 0.07 rad every case checked is within 1 % of a grid twice as fine.
 GRID_LIMIT = 0.1
 MAX_GRID_REFINEMENTS = 3
+#: time-step check (step doubling): a controlled result whose step the accuracy control had to
+#: refine is solved again from its periodic state at half the steps; with BDF2's order 2 the
+#: error of the finer run is |change| / 3. While that estimate of the relative error of
+#: le_dissipation or le_rms exceeds TIME_ERROR_LIMIT, the step is doubled (up to
+#: MAX_TIME_STEP_FACTOR times the requested steps) and the estimate taken from the last pair.
+#: The predictor correction is a local indicator and misses error that accumulates over a wave:
+#: map point f0011 (Ca 1.5e5) shows 0.006 rad at 7680 steps, yet its le_dissipation is 4.9 %
+#: off the time-converged value there (3840 / 7680 / 15360 / 30720 steps: +19 / +4.9 / +1.1 /
+#: +0.3 %; the estimates 4.5 / 1.2 / 0.3 %; docs/numerics.md). 0.5 % is the single-solve
+#: target of docs/performance.md.
+TIME_ERROR_LIMIT = 0.005
+MAX_TIME_STEP_FACTOR = 256
+#: a check run at half the steps that has not settled by then gives no estimate
+TIME_CHECK_MAX_CYCLES = 30
 
 
 def control_limits():
     """The limits of the accuracy and grid controls, which move the answer of a controlled
     solve (cache keys and table fingerprints carry them; ``SOLVER_VERSION`` does not)."""
-    return [PREDICTOR_LIMIT, GRID_LIMIT, MAX_STEP_FACTOR]
+    return [PREDICTOR_LIMIT, GRID_LIMIT, MAX_STEP_FACTOR, TIME_ERROR_LIMIT, MAX_TIME_STEP_FACTOR]
 #: a run that reaches the cycle cap without a periodic state reports averages over this many
 #: last waves (fewer if the run was shorter). Longer windows average out more of a wandering
 #: response but take in more of a slow transient (30 waves put a slowly settling field blade
@@ -268,6 +282,17 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
         is flagged (``accuracy_fallback``) with a warning. The summary reports
         ``steps_per_period`` actually used and ``predictor_error`` (largest per-step correction
         of the last cycle, rad).
+        Where the control had to refine the step, a time-step check follows (step doubling):
+        the periodic state is run again at half the steps, ``|change| / 3`` of le_dissipation
+        and le_rms estimates the time error (BDF2 is second order), and while it exceeds
+        ``TIME_ERROR_LIMIT`` = 0.5 % the step is doubled, up to 256 times the requested steps
+        (``MAX_TIME_STEP_FACTOR``), each run starting from the last one's periodic state. The
+        predictor is a local indicator and misses error that builds up over a wave (a
+        Ca 1.5e5 field blade: 0.006 rad at 7680 steps, le 4.9 % off). The summary reports
+        ``time_error`` (the estimate for the result returned; NaN where no check ran because
+        the step was not refined, inf where none could be made) and ``time_refinements``. A
+        refinement that fails, does not become periodic or meets the wall-time guard keeps
+        the last result, with a warning.
     grid_control : bool
         With ``accuracy_control``: solve again on a grid twice as fine (up to 3 times, from the
         coarser grid's periodic state and step) while the bend angle changes by more than
@@ -320,53 +345,171 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
         for w in getattr(e, "caught_warnings", ()):
             warnings.warn(w.message, w.category, stacklevel=2)
         raise
+    controlled = accuracy_control and theta0 is None and not still_water
     grid_refinements = 0
-    if grid_control and accuracy_control and theta0 is None and not still_water:
-        seconds = res.summary["seconds"]
-        while res.summary["curvature_jump"] > GRID_LIMIT \
-                and grid_refinements < MAX_GRID_REFINEMENTS:
-            if max_seconds is not None and seconds >= max_seconds:
-                break
-            budget = None if max_seconds is None else max_seconds - seconds
-            try:
-                # at the step the coarser grid needed (the control then only has to check
-                # it) and from its periodic state (the finer grid only settles the difference)
-                fine, fine_caught = _caught(
-                    _solve_on_grid, *groups, n=2 * res.summary["n"],
-                    steps_per_period=res.summary["steps_per_period"], max_steps=max_steps,
-                    warm_levels=regrid_angles(res.theta[-4:], 2 * res.summary["n"])
-                    if warm_start else None, **{**kwargs, "max_seconds": budget})
-            except DivergenceError as e:
-                caught.append(_runtime_warning(
-                    f"blade solver: the grid refinement to n = {2 * res.summary['n']} failed "
-                    f"({e}); the result on n = {res.summary['n']} is kept"))
-                break
-            seconds += fine.summary["seconds"]
-            if fine.summary["stopped_by"] == "wall_time":
-                caught.append(_runtime_warning(
-                    f"blade solver: the wall-time guard stopped the grid refinement to n = "
-                    f"{fine.summary['n']}; the result on n = {res.summary['n']} is kept"))
-                break
-            # the work before the final run, as the warm-start stages: grid x periods
-            done = f"{res.summary['n']}x{res.summary['cycles']}"
-            fine.summary["warm_start"] = ",".join(x for x in (res.summary["warm_start"], done) if x)
-            fine.summary["coarse_cycles"] = res.summary["coarse_cycles"] + res.summary["cycles"]
-            fine.summary["accuracy_refinements"] += res.summary["accuracy_refinements"]
-            res, caught = fine, fine_caught
-            grid_refinements += 1
-        res.summary["seconds"] = seconds
-        if res.summary["curvature_jump"] > GRID_LIMIT:
-            caught.append(_runtime_warning(
-                f"blade solver could not resolve the bending of this blade on n = "
-                f"{res.summary['n']} segments (bend angle changes by "
-                f"{res.summary['curvature_jump']:.3g} rad > {GRID_LIMIT} rad between neighbouring "
-                f"segments; Ca={Ca:g}, L={L:g}): the result may carry a grid error of several "
-                "percent"))
+    if controlled and grid_control:
+        res, caught, grid_refinements = _control_grid(res, caught, groups, kwargs, max_steps,
+                                                      max_seconds, warm_start)
     res.summary["grid_refinements"] = grid_refinements
     res.summary["n_requested"] = int(n)
+    res.summary["time_refinements"] = 0
+    res.summary["time_error"] = float("nan")   # not estimated (see the docstring)
+    s = res.summary
+    if controlled and s["accuracy_refinements"] and not s["accuracy_fallback"] and s["converged"]:
+        res, caught = _control_time(res, caught, groups, kwargs, int(steps_per_period),
+                                    max_seconds)
     for w in caught:
         warnings.warn(w.message, w.category, stacklevel=2)
     return res
+
+
+def _control_grid(res, caught, groups, kwargs, max_steps, max_seconds, warm_start):
+    """The grid control of :func:`solve`: solve again on grids twice as fine while the
+    ``curvature_jump`` of the result exceeds ``GRID_LIMIT``. Returns the result kept, its
+    warnings and the number of refinements."""
+    Ca, L = groups[0], groups[3]
+    grid_refinements = 0
+    seconds = res.summary["seconds"]
+    while res.summary["curvature_jump"] > GRID_LIMIT and grid_refinements < MAX_GRID_REFINEMENTS:
+        if max_seconds is not None and seconds >= max_seconds:
+            break
+        budget = None if max_seconds is None else max_seconds - seconds
+        try:
+            # at the step the coarser grid needed (the control then only has to check
+            # it) and from its periodic state (the finer grid only settles the difference)
+            fine, fine_caught = _caught(
+                _solve_on_grid, *groups, n=2 * res.summary["n"],
+                steps_per_period=res.summary["steps_per_period"], max_steps=max_steps,
+                warm_levels=regrid_angles(res.theta[-4:], 2 * res.summary["n"])
+                if warm_start else None, **{**kwargs, "max_seconds": budget})
+        except DivergenceError as e:
+            caught.append(_runtime_warning(
+                f"blade solver: the grid refinement to n = {2 * res.summary['n']} failed "
+                f"({e}); the result on n = {res.summary['n']} is kept"))
+            break
+        seconds += fine.summary["seconds"]
+        if fine.summary["stopped_by"] == "wall_time":
+            caught.append(_runtime_warning(
+                f"blade solver: the wall-time guard stopped the grid refinement to n = "
+                f"{fine.summary['n']}; the result on n = {res.summary['n']} is kept"))
+            break
+        _account_for(fine, res)
+        fine.summary["accuracy_refinements"] += res.summary["accuracy_refinements"]
+        res, caught = fine, fine_caught
+        grid_refinements += 1
+    res.summary["seconds"] = seconds
+    if res.summary["curvature_jump"] > GRID_LIMIT:
+        caught.append(_runtime_warning(
+            f"blade solver could not resolve the bending of this blade on n = "
+            f"{res.summary['n']} segments (bend angle changes by "
+            f"{res.summary['curvature_jump']:.3g} rad > {GRID_LIMIT} rad between neighbouring "
+            f"segments; Ca={Ca:g}, L={L:g}): the result may carry a grid error of several "
+            "percent"))
+    return res, caught, grid_refinements
+
+
+def _account_for(fine, coarse):
+    """Book the work of a coarser run that ``fine`` replaces into ``fine``'s summary, as the
+    warm-start stages (grid x periods, "@steps" where the step differs)."""
+    s = coarse.summary
+    fine.summary["warm_start"] = ",".join(x for x in (s["warm_start"], _stage(s, fine)) if x)
+    fine.summary["coarse_cycles"] = s["coarse_cycles"] + s["cycles"]
+
+
+def _stage(s, final):
+    steps = s["steps_per_period"]
+    return f"{s['n']}x{s['cycles']}" + ("" if steps == final.summary["steps_per_period"]
+                                         else f"@{steps}")
+
+
+def _relative_change(a, b):
+    """Largest relative change of le_dissipation and le_rms from summary ``a`` to ``b``."""
+    return max(abs(a[k] - b[k]) / max(abs(b[k]), 1e-300) for k in ("le_dissipation", "le_rms"))
+
+
+def step_levels(theta_cycle, factor):
+    """The last four angle levels of a stored cycle (rows: the levels of one wave, the last at
+    its end) for a run at ``factor`` = 2 or 1/2 times its steps per period: every other level,
+    or the half-step levels from the cubic through the last four (an O(dt^4) start for a
+    second-order run)."""
+    th = np.asarray(theta_cycle, dtype=float)
+    if factor == 0.5:
+        return th[[-7, -5, -3, -1]].copy()
+    if factor != 2:
+        raise ValueError(f"factor = {factor!r}: 2 or 0.5")
+    a, b, c, d = th[-4], th[-3], th[-2], th[-1]
+    return np.stack([(-d + 9 * c + 9 * b - a) / 16, c, (5 * d + 15 * c - 5 * b + a) / 16, d])
+
+
+def _control_time(res, caught, groups, kwargs, steps_requested, max_seconds):
+    """The time-step check of :func:`solve` (step doubling; ``TIME_ERROR_LIMIT``): estimate the
+    time error of ``res`` from a run at half its steps, and double the step while the estimate
+    exceeds the limit. Every run starts from the periodic state of the last (no start-up)."""
+    Ca, L = groups[0], groups[3]
+    seconds = res.summary["seconds"]
+    n = res.summary["n"]
+    cap = MAX_TIME_STEP_FACTOR * steps_requested
+    fixed = {**kwargs, "accuracy_control": False, "adapt": False, "warm_start": False}
+
+    def budget():
+        return None if max_seconds is None else max_seconds - seconds
+
+    def run(steps, levels, max_cycles):
+        if max_seconds is not None and budget() <= 0:
+            return None, [], "the wall-time guard"
+        try:
+            out, out_caught = _caught(_solve_on_grid, *groups, n=n, steps_per_period=steps,
+                                      max_steps=steps, warm_levels=levels,
+                                      **{**fixed, "max_seconds": budget(),
+                                         "max_cycles": max_cycles})
+        except DivergenceError as e:
+            return None, [], f"a failure ({e})"
+        if out.summary["stopped_by"] == "wall_time":
+            return out, out_caught, "the wall-time guard"
+        if not out.summary["converged"]:
+            return out, out_caught, "no periodic state"
+        return out, out_caught, None
+
+    error = float("inf")
+    steps = res.summary["steps_per_period"]
+    if steps // 2 >= 8:
+        half, _, why = run(steps // 2, step_levels(res.theta, 0.5),
+                           min(kwargs["max_cycles"], TIME_CHECK_MAX_CYCLES))
+        if half is not None:
+            # booked as work, but its state is not carried on
+            seconds += half.summary["seconds"]
+            res.summary["warm_start"] = ",".join(
+                x for x in (res.summary["warm_start"], _stage(half.summary, res) + "(check)") if x)
+        if why is None:
+            error = _relative_change(half.summary, res.summary) / 3.0
+    refinements = 0
+    while error > TIME_ERROR_LIMIT and 2 * steps <= cap:
+        fine, fine_caught, why = run(2 * steps, step_levels(res.theta, 2), kwargs["max_cycles"])
+        if fine is not None:
+            seconds += fine.summary["seconds"]
+        if why is not None:
+            caught.append(_runtime_warning(
+                f"blade solver: the time-step check stopped at {steps} steps per period "
+                f"({why} at {2 * steps}); that result is kept"))
+            break
+        error = _relative_change(res.summary, fine.summary) / 3.0
+        _account_for(fine, res)
+        for k in ("accuracy_refinements", "grid_refinements", "n_requested"):
+            fine.summary[k] = res.summary[k]
+        # the warnings of res (a grid it could not refine, ...) hold for fine too
+        known = {str(w.message) for w in caught}
+        res, caught = fine, caught + [w for w in fine_caught if str(w.message) not in known]
+        steps *= 2
+        refinements += 1
+    res.summary["seconds"] = seconds
+    res.summary["time_refinements"] = refinements
+    res.summary["time_error"] = error
+    if error > TIME_ERROR_LIMIT:
+        est = "cannot be estimated" if math.isinf(error) else f"is estimated at {100 * error:.2g} %"
+        caught.append(_runtime_warning(
+            f"blade solver: the time error of le at {steps} steps per period {est} "
+            f"(limit {100 * TIME_ERROR_LIMIT:g} %; Ca={Ca:g}, L={L:g})"))
+    return res, caught
 
 
 def _caught(fn, *args, **kwargs):

@@ -2,10 +2,11 @@
 the predictor error and rerun with more steps; resolved cases are left alone."""
 import warnings
 
+import numpy as np
 import pytest
 
 import blade
-from blade.solver import GRID_LIMIT, PREDICTOR_LIMIT, DivergenceError
+from blade.solver import GRID_LIMIT, PREDICTOR_LIMIT, TIME_ERROR_LIMIT, DivergenceError
 
 # stability-map point f0039: Ca 3.5e4, L 0.37, laid flat and turned over every half wave
 FIELD = dict(Ca=34930.3, B=4.10438, KC=144.329, L=0.367341, S=0.159956, rho_ratio=1.03995)
@@ -48,31 +49,96 @@ def test_resolved_case_is_left_alone():
     assert s["steps_per_period"] == 120 and s["accuracy_refinements"] == 0
     assert s["n"] == 64 and s["grid_refinements"] == 0 and s["curvature_jump"] < 0.01
     assert s["predictor_error"] < 0.01
+    # the step was not refined, so no time-step check ran (and none is reported)
+    assert s["time_refinements"] == 0 and np.isnan(s["time_error"]) and "check" not in s["warm_start"]
 
 
 # stability-map point w0014: Ca 1.2e5, laid over with a bending layer a few segments thin
 W0014 = dict(Ca=121139.0, B=30.3206, KC=7.4346, L=3.3276, S=0.19732, rho_ratio=0.64692)
 
 
-def test_thin_bending_layer_is_refined_in_space():
+@pytest.fixture(scope="module")
+def w0014_auto():
+    """w0014 at the defaults: the grid control takes it to 512 segments and the time-step check
+    to 3840 steps per period (7 s)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return blade.solve(**W0014).summary
+
+
+def test_thin_bending_layer_is_refined_in_space(w0014_auto):
     """On the default 128 segments the bend angle of w0014 changes by 0.35 rad between
     neighbouring segments and le_dissipation is 10 % below that on 1024; the grid control must
-    refine by itself (to 512, where the change is 0.04 rad) and land within 3 % of the
-    1024-segment, 1920-step reference (the rest is the time error at 960 steps, ~2 %)."""
+    refine by itself (to 512, where the change is 0.04 rad), and with the time-step check land
+    within 1 % of the 1024-segment, 3840-step reference (0.3 % off it when written; it was
+    2-3 % off at the 960-1920 steps the predictor alone asks for)."""
+    auto = w0014_auto
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         fixed = blade.solve(**W0014, grid_control=False).summary
-        auto = blade.solve(**W0014).summary
-        ref = blade.solve(**W0014, n=1024, steps_per_period=1920,
+        ref = blade.solve(**W0014, n=1024, steps_per_period=3840,
                           accuracy_control=False).summary
     assert fixed["n"] == 128 and fixed["curvature_jump"] > GRID_LIMIT
     assert abs(fixed["le_dissipation"] / ref["le_dissipation"] - 1) > 0.05
     assert auto["n_requested"] == 128 and auto["n"] == 512 and auto["grid_refinements"] == 2
     assert auto["curvature_jump"] <= GRID_LIMIT and auto["converged"] and ref["converged"]
-    assert auto["le_dissipation"] == pytest.approx(ref["le_dissipation"], rel=0.03)
-    assert auto["le_rms"] == pytest.approx(ref["le_rms"], rel=0.03)
-    # the work on the coarser grids is accounted for
+    assert auto["le_dissipation"] == pytest.approx(ref["le_dissipation"], rel=0.01)
+    assert auto["le_rms"] == pytest.approx(ref["le_rms"], rel=0.01)
+    # the work on the coarser grids and steps is accounted for
     assert "128x" in auto["warm_start"] and "256x" in auto["warm_start"]
+    assert "(check)" in auto["warm_start"]
+
+
+def test_time_check_finds_the_error_the_predictor_misses():
+    """w0014 on 64 segments: at 1920 steps per period the largest predictor correction is
+    2e-4 rad, 50 times under its limit, yet le_dissipation is 1.8 % off the 15360-step value
+    (the error builds up over the wave). The step-doubling check must see it, refine the step
+    and report an estimate that is about the actual error, and end within the 0.5 % limit."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        auto = blade.solve(**W0014, n=64, grid_control=False).summary
+        mid = blade.solve(**W0014, n=64, steps_per_period=1920, accuracy_control=False).summary
+        ref = blade.solve(**W0014, n=64, steps_per_period=15360,
+                          accuracy_control=False).summary
+    assert mid["predictor_error"] < PREDICTOR_LIMIT / 10
+    assert abs(mid["le_dissipation"] / ref["le_dissipation"] - 1) > 0.01
+    assert auto["time_refinements"] >= 1 and auto["steps_per_period"] > 1920
+    assert auto["time_error"] <= TIME_ERROR_LIMIT and auto["converged"]
+    actual = max(abs(auto[k] / ref[k] - 1) for k in ("le_dissipation", "le_rms"))
+    assert actual <= TIME_ERROR_LIMIT
+    assert 0.5 * actual <= auto["time_error"] <= 2.0 * actual
+
+
+def test_failed_time_refinement_keeps_the_result_and_says_so(monkeypatch):
+    import blade.solver as S
+    real = S._solve_on_grid
+
+    def failing_above_1920_steps(*a, steps_per_period, **k):
+        if steps_per_period > 1920:
+            raise DivergenceError("stand-in failure", time=0.0, cycle=1, params={})
+        return real(*a, steps_per_period=steps_per_period, **k)
+    monkeypatch.setattr(S, "_solve_on_grid", failing_above_1920_steps)
+    with pytest.warns(RuntimeWarning) as rec:
+        s = blade.solve(**W0014, n=64, grid_control=False).summary
+    msgs = [str(w.message) for w in rec]
+    assert any("time-step check stopped at 1920 steps per period (a failure" in m for m in msgs)
+    assert any("time error of le at 1920 steps per period is estimated at" in m for m in msgs)
+    assert s["steps_per_period"] == 1920 and s["time_refinements"] == 0 and s["converged"]
+    assert s["time_error"] > TIME_ERROR_LIMIT
+
+
+def test_step_levels_are_exact_for_a_cubic_in_time():
+    """The history of a run at twice or half the steps: every other level, or the half-step
+    levels of the cubic through the last four (exact for a cubic motion)."""
+    from blade.solver import step_levels
+    t = np.arange(-11, 1)[:, None] * 0.1            # 12 levels of 3 segments, the last at t = 0
+    motion = lambda t: 0.3 + t - 2 * t**2 + 5 * t**3 * np.array([1.0, -0.5, 2.0])  # noqa: E731
+    th = motion(t)
+    assert np.allclose(step_levels(th, 0.5), motion(t[[-7, -5, -3, -1]]), atol=1e-14)
+    half = np.array([-0.15, -0.1, -0.05, 0.0])[:, None]
+    assert np.allclose(step_levels(th, 2), motion(half), atol=1e-14)
+    with pytest.raises(ValueError, match="factor"):
+        step_levels(th, 3)
 
 
 def test_failed_grid_refinement_keeps_the_coarser_result_and_says_so(monkeypatch):
@@ -92,7 +158,7 @@ def test_failed_grid_refinement_keeps_the_coarser_result_and_says_so(monkeypatch
     assert s["n"] == 128 and s["grid_refinements"] == 0 and s["converged"]
 
 
-def test_cli_solve_json_reports_the_resolution_used(capsys):
+def test_cli_solve_json_reports_the_resolution_used(capsys, w0014_auto):
     """`blade solve --json` prints the summary of blade.solve; --fixed-resolution keeps the
     grid and step as given (w0014 stays on 128 segments and 120 steps)."""
     import json
@@ -108,5 +174,4 @@ def test_cli_solve_json_reports_the_resolution_used(capsys):
         auto = json.loads(capsys.readouterr().out)
     assert (fixed["n"], fixed["steps_per_period"], fixed["grid_refinements"]) == (128, 120, 0)
     assert auto["n"] == 512 and auto["n_requested"] == 128
-    assert auto["le_dissipation"] == pytest.approx(
-        blade.solve(**W0014).summary["le_dissipation"], rel=1e-12)
+    assert auto["le_dissipation"] == pytest.approx(w0014_auto["le_dissipation"], rel=1e-12)
