@@ -70,7 +70,7 @@ TIME_ERROR_LIMIT = 0.005   # blade.solver.TIME_ERROR_LIMIT (not imported: --summ
 QUANT = ("le_dissipation", "le_rms", "tip_excursion")
 
 RUN_FIELDS = ("status", "message", "seconds", "refinements", "steps_used", "n_used", "time_error",
-              "substeps", "cycles", "newton", "le_dissipation", "le_rms", "tip_excursion")
+              "window_drift", "substeps", "cycles", "newton", "le_dissipation", "le_rms", "tip_excursion")
 COLUMNS = (["id", "sample", *PARAMS, "in_field", "category", "agree", "rel_diff_diss",
             "rel_diff_rms", "rel_diff_tip", "point_seconds"]
            + [f"{k}_a" for k in RUN_FIELDS] + [f"{k}_b" for k in RUN_FIELDS])
@@ -151,7 +151,7 @@ def _solve_one(p, n, steps, tol, max_seconds, added_mass=None):
             status = "cycle_cap"
         d.update(status=status, message=msgs[:300], refinements=s["refinements"],
                  steps_used=s["steps_per_period"], n_used=s["n"],
-                 time_error=s.get("time_error", ""),
+                 time_error=s.get("time_error", ""), window_drift=s.get("window_drift", ""),
                  substeps=s.get("substeps", ""),
                  cycles=s["cycles"],
                  newton=round(s["newton_iterations_mean"], 3),

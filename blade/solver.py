@@ -257,7 +257,9 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
         k waves (RMS and power over them, the largest force and the whole tip range); the stored
         time series (``to_dataset``) is the last wave. A run that reaches ``max_cycles`` without
         either reports the means of the per-wave figures over its last 10 waves
-        (``averaged_cycles``), flagged ``converged = False``.
+        (``averaged_cycles``), flagged ``converged = False``; ``window_drift`` is then the
+        relative change of the force RMS and the power from the window before (NaN if the run
+        was shorter than two windows): whether those averages are steady.
     max_cycles : int
         Cycle cap; a run that reaches it returns with ``converged = False`` and a warning.
     ramp_cycles : float
@@ -803,6 +805,16 @@ def _result(out, params, forcing, n, steps, refinements, seconds, status, still_
     def ratio(a, b):
         return a / b if abs(b) > tiny else float("nan")
 
+    # how much the figures moved from the window before (the k waves before a k-wave periodic
+    # state: < tol; for a response that never repeats, whether its averages are steady)
+    drift = float("nan")
+    if ncyc >= 2 * window and not still_water:
+        now, before = cyc[ncyc - window:ncyc], cyc[ncyc - 2 * window:ncyc - window]
+        drift = float(max(abs(ratio(np.sqrt(np.mean(now[:, K.CYC_RMS] ** 2)),
+                                    np.sqrt(np.mean(before[:, K.CYC_RMS] ** 2))) - 1),
+                          abs(ratio(np.mean(now[:, K.CYC_POWER]),
+                                    np.mean(before[:, K.CYC_POWER])) - 1)))
+
     summary = {
         "force_rms": rms,
         "force_max": fmax,
@@ -828,6 +840,7 @@ def _result(out, params, forcing, n, steps, refinements, seconds, status, still_
                        K.TIME_LIMIT: "wall_time"}.get(status, "periodic"),
         "period_multiple": period,
         "averaged_cycles": window,
+        "window_drift": drift,
         "seconds": float(seconds),
         "steps_per_period": int(steps),
         "n": int(n),

@@ -152,6 +152,24 @@ def test_cycle_cap_reports_averages_over_the_last_waves():
     assert s["force_max"] == pytest.approx(np.mean(last[:, K.CYC_FMAX]), rel=1e-12)
     assert s["tip_excursion"] == pytest.approx(groups["L"] * np.mean(last[:, K.CYC_EXC]) / 2,
                                                rel=1e-12)
+    assert math.isnan(s["window_drift"])    # 6 waves hold no two windows of 4
+
+
+def test_window_drift_compares_the_last_two_windows():
+    """A run stopped by the cycle cap (tol too tight to meet) reports how much its averages
+    moved from the window before: the relative change of the force RMS and of the power."""
+    from blade import _kernel as K
+    groups = dict(Ca=36.0, B=0.15, KC=20.6, L=3.03, S=0.02, rho_ratio=0.95)
+    with pytest.warns(RuntimeWarning, match="cycle cap"):
+        r = solve(**groups, n=32, max_cycles=25, tol=1e-14)
+    s, cm = r.summary, r.cycle_metrics
+    assert s["averaged_cycles"] == 10 and len(cm) == 25
+    now, before = cm[-10:], cm[-20:-10]
+    rms = np.sqrt(np.mean(now[:, K.CYC_RMS] ** 2) / np.mean(before[:, K.CYC_RMS] ** 2)) - 1
+    power = np.mean(now[:, K.CYC_POWER]) / np.mean(before[:, K.CYC_POWER]) - 1
+    assert s["window_drift"] == pytest.approx(max(abs(rms), abs(power)), rel=1e-9)
+    # this blade settles: its averages hardly move, but they still move
+    assert 0 < s["window_drift"] < 1e-3
 
 
 def test_non_periodic_blade_figures_are_smooth_in_the_inputs():
