@@ -25,8 +25,9 @@ timeout = the backstop killed the worker), refinements and steps per period actu
 cycles, Newton iterations per step, time, le_dissipation, le_rms, tip_excursion, and whether
 le_dissipation and le_rms agree within 2 % between the two runs.
 
-Guards: every solve gets ``max_seconds`` (--max-seconds, default 40 s for the default run and 4x
-that for the doubled run; a Ca 1.5e5 field blade takes 38 s to its time-converged answer); as a backstop each point runs in a worker process that the parent
+Guards: every solve gets ``max_seconds`` (--max-seconds, default 60 s for the default run;
+--ref-max-seconds, default twice that, for the doubled run; a Ca 1.5e5 field blade takes 40 s to
+its time-converged answer at the defaults); as a backstop each point runs in a worker process that the parent
 kills (by its pid) when the point exceeds --timeout seconds (default 300); the point is recorded
 as ``timeout`` and a fresh worker takes over. Two workers at most (--workers).
 
@@ -179,7 +180,7 @@ def _worker(conn, settings):
                            settings["max_seconds"], settings["added_mass"])
             b = _with_limits(settings["ref_limit_scale"], _solve_one, p, settings["ref_n"],
                              settings["ref_steps"], settings["ref_tol"],
-                             4 * settings["max_seconds"], settings["added_mass"])
+                             settings["ref_max_seconds"], settings["added_mass"])
             conn.send((pid, a, b, ""))
         except BaseException:  # noqa: BLE001
             conn.send((pid, None, None, traceback.format_exc()[-400:]))
@@ -260,6 +261,7 @@ def sweep(args, csv_path):
         wr.writeheader()
         fh.flush()
     settings = dict(n=args.n, steps=args.steps, tol=args.tol, max_seconds=args.max_seconds,
+                    ref_max_seconds=args.ref_max_seconds,
                     ref_n=args.ref_n, ref_steps=args.ref_steps, ref_tol=args.ref_tol,
                     added_mass=args.added_mass, ref_limit_scale=args.ref_limit_scale)
     ctx = mp.get_context("spawn")
@@ -282,7 +284,7 @@ def sweep(args, csv_path):
     t_start = time.perf_counter()
     print(f"{total} points to do ({len(done)} already in {csv_path.name}), {nw} workers, "
           f"settings n={args.n} steps={args.steps} tol={args.tol:g}, max_seconds "
-          f"{args.max_seconds:g}/{4 * args.max_seconds:g}, backstop {args.timeout:g} s",
+          f"{args.max_seconds:g}/{args.ref_max_seconds:g}, backstop {args.timeout:g} s",
           flush=True)
     try:
         while queue or any(w["task"] for w in workers):
@@ -499,8 +501,10 @@ def main(argv=None):
                     help="the comparison run's predictor, grid and time-error limits over the "
                          "solver's "
                          "(default 1/4: twice as fine in dt and ds)")
-    ap.add_argument("--max-seconds", type=float, default=40.0,
-                    help="solver wall-time guard of the default run (2x run: 4x this)")
+    ap.add_argument("--max-seconds", type=float, default=60.0,
+                    help="solver wall-time guard of the default run")
+    ap.add_argument("--ref-max-seconds", type=float, default=None,
+                    help="solver wall-time guard of the 2x run (default 2x --max-seconds)")
     ap.add_argument("--timeout", type=float, default=300.0, help="backstop per point [s]")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--added-mass", default=None, choices=("rate", "projected"),
@@ -517,6 +521,7 @@ def main(argv=None):
     args.ref_n = args.ref_n or 2 * args.n
     args.ref_steps = args.ref_steps or 2 * args.steps
     args.ref_tol = args.ref_tol or args.tol
+    args.ref_max_seconds = args.ref_max_seconds or 2 * args.max_seconds
     FIG.mkdir(parents=True, exist_ok=True)
     tag = f"_{args.tag}" if args.tag else ""
     csv_path = FIG / f"stability_map{tag}.csv"

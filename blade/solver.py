@@ -258,8 +258,8 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
         time series (``to_dataset``) is the last wave. A run that reaches ``max_cycles`` without
         either reports the means of the per-wave figures over its last 10 waves
         (``averaged_cycles``), flagged ``converged = False``; ``window_drift`` is then the
-        relative change of the force RMS and the power from the window before (NaN if the run
-        was shorter than two windows): whether those averages are steady.
+        relative change of the force RMS and the power from the window before (None if the
+        run was shorter than two windows): whether those averages are steady.
     max_cycles : int
         Cycle cap; a run that reaches it returns with ``converged = False`` and a warning.
     ramp_cycles : float
@@ -291,8 +291,9 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
         (``MAX_TIME_STEP_FACTOR``), each run starting from the last one's periodic state. The
         predictor is a local indicator and misses error that builds up over a wave (a
         Ca 1.5e5 field blade: 0.006 rad at 7680 steps, le 4.9 % off). The summary reports
-        ``time_error`` (the estimate for the result returned; NaN where no check ran because
-        the step was not refined, inf where none could be made) and ``time_refinements``. A
+        ``time_error`` (the estimate for the result returned; None where no check ran because
+        the step was not refined, or where none could be made, with a warning) and
+        ``time_refinements``. A
         refinement that fails, does not become periodic or meets the wall-time guard keeps
         the last result, with a warning.
     grid_control : bool
@@ -355,7 +356,7 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
     res.summary["grid_refinements"] = grid_refinements
     res.summary["n_requested"] = int(n)
     res.summary["time_refinements"] = 0
-    res.summary["time_error"] = float("nan")   # not estimated (see the docstring)
+    res.summary["time_error"] = None   # not estimated (see the docstring)
     s = res.summary
     if controlled and s["accuracy_refinements"] and not s["accuracy_fallback"] and s["converged"]:
         res, caught = _control_time(res, caught, groups, kwargs, int(steps_per_period),
@@ -431,22 +432,43 @@ def _relative_change(a, b):
 
 def step_levels(theta_cycle, factor):
     """The last four angle levels of a stored cycle (rows: the levels of one wave, the last at
-    its end) for a run at ``factor`` = 2 or 1/2 times its steps per period: every other level,
-    or the half-step levels from the cubic through the last four (an O(dt^4) start for a
-    second-order run)."""
+    its end) for a run at ``factor`` times its steps per period: for 1/2 or 1/4 every second or
+    fourth level; for 2 the half-step levels from the cubic through the last four (an O(dt^4)
+    start for a second-order run)."""
     th = np.asarray(theta_cycle, dtype=float)
-    if factor == 0.5:
-        return th[[-7, -5, -3, -1]].copy()
+    if factor in (0.5, 0.25):
+        k = round(1 / factor)
+        return th[[-1 - 3 * k, -1 - 2 * k, -1 - k, -1]].copy()
     if factor != 2:
-        raise ValueError(f"factor = {factor!r}: 2 or 0.5")
+        raise ValueError(f"factor = {factor!r}: 2, 0.5 or 0.25")
     a, b, c, d = th[-4], th[-3], th[-2], th[-1]
     return np.stack([(-d + 9 * c + 9 * b - a) / 16, c, (5 * d + 15 * c - 5 * b + a) / 16, d])
 
 
+def time_error_estimate(levels):
+    """Relative time error of the finest of periodic results at steps doubling from one to the
+    next (summaries, coarsest first), from step doubling with BDF2's order 2.
+
+    From the last pair, ``|change| / 3``; with a third level also at least ``|change| / 12`` of
+    the pair before, i.e. that pair's estimate of the middle result carried to the finest at
+    order 2. The two agree where the runs are in the asymptotic range; the second guards the
+    first where the error changes sign between the last two levels and they agree by
+    coincidence (map point w0127: 480 and 960 steps within 0.7 %, yet 960 is 2.2 % off).
+    ``inf`` with fewer than two levels. Taken over ``le_dissipation`` and ``le_rms``.
+    """
+    if len(levels) < 2:
+        return float("inf")
+    error = _relative_change(levels[-2], levels[-1]) / 3.0
+    if len(levels) >= 3:
+        error = max(error, _relative_change(levels[-3], levels[-2]) / 12.0)
+    return error
+
+
 def _control_time(res, caught, groups, kwargs, steps_requested, max_seconds):
     """The time-step check of :func:`solve` (step doubling; ``TIME_ERROR_LIMIT``): estimate the
-    time error of ``res`` from a run at half its steps, and double the step while the estimate
-    exceeds the limit. Every run starts from the periodic state of the last (no start-up)."""
+    time error of ``res`` from runs at a half and a quarter of its steps, and double the step
+    while the estimate exceeds the limit. Every run starts from the periodic state of ``res``
+    or of the last refinement (no start-up)."""
     Ca, L = groups[0], groups[3]
     seconds = res.summary["seconds"]
     n = res.summary["n"]
@@ -472,18 +494,23 @@ def _control_time(res, caught, groups, kwargs, steps_requested, max_seconds):
             return out, out_caught, "no periodic state"
         return out, out_caught, None
 
-    error = float("inf")
     steps = res.summary["steps_per_period"]
-    if steps // 2 >= 8:
-        half, _, why = run(steps // 2, step_levels(res.theta, 0.5),
-                           min(kwargs["max_cycles"], TIME_CHECK_MAX_CYCLES))
-        if half is not None:
-            # booked as work, but its state is not carried on
-            seconds += half.summary["seconds"]
-            res.summary["warm_start"] = ",".join(
-                x for x in (res.summary["warm_start"], _stage(half.summary, res) + "(check)") if x)
-        if why is None:
-            error = _relative_change(half.summary, res.summary) / 3.0
+    levels = [res.summary]
+    checks = []
+    for factor in (0.5, 0.25):
+        # cheap: a fraction of the steps, from the periodic state; its state is not carried on
+        if steps * factor < 8:
+            break
+        low, _, why = run(int(steps * factor), step_levels(res.theta, factor),
+                          min(kwargs["max_cycles"], TIME_CHECK_MAX_CYCLES))
+        if low is not None:
+            seconds += low.summary["seconds"]
+            checks.append(_stage(low.summary, res) + "(check)")
+        if why is not None:
+            break
+        levels.insert(0, low.summary)
+    res.summary["warm_start"] = ",".join(x for x in [res.summary["warm_start"], *checks] if x)
+    error = time_error_estimate(levels)
     refinements = 0
     while error > TIME_ERROR_LIMIT and 2 * steps <= cap:
         fine, fine_caught, why = run(2 * steps, step_levels(res.theta, 2), kwargs["max_cycles"])
@@ -494,18 +521,19 @@ def _control_time(res, caught, groups, kwargs, steps_requested, max_seconds):
                 f"blade solver: the time-step check stopped at {steps} steps per period "
                 f"({why} at {2 * steps}); that result is kept"))
             break
-        error = _relative_change(res.summary, fine.summary) / 3.0
         _account_for(fine, res)
         for k in ("accuracy_refinements", "grid_refinements", "n_requested"):
             fine.summary[k] = res.summary[k]
         # the warnings of res (a grid it could not refine, ...) hold for fine too
         known = {str(w.message) for w in caught}
         res, caught = fine, caught + [w for w in fine_caught if str(w.message) not in known]
+        levels.append(res.summary)
+        error = time_error_estimate(levels)
         steps *= 2
         refinements += 1
     res.summary["seconds"] = seconds
     res.summary["time_refinements"] = refinements
-    res.summary["time_error"] = error
+    res.summary["time_error"] = None if math.isinf(error) else error
     if error > TIME_ERROR_LIMIT:
         est = "cannot be estimated" if math.isinf(error) else f"is estimated at {100 * error:.2g} %"
         caught.append(_runtime_warning(
@@ -807,7 +835,7 @@ def _result(out, params, forcing, n, steps, refinements, seconds, status, still_
 
     # how much the figures moved from the window before (the k waves before a k-wave periodic
     # state: < tol; for a response that never repeats, whether its averages are steady)
-    drift = float("nan")
+    drift = None
     if ncyc >= 2 * window and not still_water:
         now, before = cyc[ncyc - window:ncyc], cyc[ncyc - 2 * window:ncyc - window]
         drift = float(max(abs(ratio(np.sqrt(np.mean(now[:, K.CYC_RMS] ** 2)),

@@ -50,7 +50,7 @@ def test_resolved_case_is_left_alone():
     assert s["n"] == 64 and s["grid_refinements"] == 0 and s["curvature_jump"] < 0.01
     assert s["predictor_error"] < 0.01
     # the step was not refined, so no time-step check ran (and none is reported)
-    assert s["time_refinements"] == 0 and np.isnan(s["time_error"]) and "check" not in s["warm_start"]
+    assert s["time_refinements"] == 0 and s["time_error"] is None and "check" not in s["warm_start"]
 
 
 # stability-map point w0014: Ca 1.2e5, laid over with a bending layer a few segments thin
@@ -92,8 +92,11 @@ def test_thin_bending_layer_is_refined_in_space(w0014_auto):
 def test_time_check_finds_the_error_the_predictor_misses():
     """w0014 on 64 segments: at 1920 steps per period the largest predictor correction is
     2e-4 rad, 50 times under its limit, yet le_dissipation is 1.8 % off the 15360-step value
-    (the error builds up over the wave). The step-doubling check must see it, refine the step
-    and report an estimate that is about the actual error, and end within the 0.5 % limit."""
+    (the error builds up over the wave). The step-doubling check must see it, refine the step,
+    end within the 0.5 % limit, and report an estimate that does not undercut the actual error
+    (against the 15360-step run extrapolated with the result itself, at order 2). When written:
+    7680 steps, estimate 0.14 %, actual 0.045 % (the check is conservative by design, and at
+    this level the periodic-state tolerance moves le by ~0.05 % from run to run)."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         auto = blade.solve(**W0014, n=64, grid_control=False).summary
@@ -102,11 +105,27 @@ def test_time_check_finds_the_error_the_predictor_misses():
                           accuracy_control=False).summary
     assert mid["predictor_error"] < PREDICTOR_LIMIT / 10
     assert abs(mid["le_dissipation"] / ref["le_dissipation"] - 1) > 0.01
-    assert auto["time_refinements"] >= 1 and auto["steps_per_period"] > 1920
+    assert auto["time_refinements"] >= 1 and 1920 < auto["steps_per_period"] < 15360
     assert auto["time_error"] <= TIME_ERROR_LIMIT and auto["converged"]
-    actual = max(abs(auto[k] / ref[k] - 1) for k in ("le_dissipation", "le_rms"))
-    assert actual <= TIME_ERROR_LIMIT
-    assert 0.5 * actual <= auto["time_error"] <= 2.0 * actual
+    actual = 0.0
+    for k in ("le_dissipation", "le_rms"):
+        assert abs(auto[k] / ref[k] - 1) <= TIME_ERROR_LIMIT
+        r = auto["steps_per_period"] / 15360
+        converged = ref[k] + (ref[k] - auto[k]) * r**2 / (1 - r**2)
+        actual = max(actual, abs(auto[k] / converged - 1))
+    assert actual <= auto["time_error"]
+
+
+def test_time_error_estimate_guards_against_a_sign_change():
+    """Three levels: the last pair's |change| / 3, and at least the pair before's / 12 (map
+    point w0127, n = 128: le_dissipation 0.050115, 0.044974, 0.044671 at 240, 480, 960 steps;
+    960 is 2.2 % off the converged 0.0457, though 480 -> 960 changes it by 0.7 % only)."""
+    from blade.solver import time_error_estimate
+    lv = [dict(le_dissipation=q, le_rms=0.066) for q in (0.050115, 0.044974, 0.044671)]
+    assert time_error_estimate(lv[-1:]) == float("inf")
+    assert time_error_estimate(lv[1:]) == pytest.approx(0.000303 / 0.044671 / 3, rel=1e-3)
+    assert time_error_estimate(lv) == pytest.approx(0.005141 / 0.044974 / 12, rel=1e-3)
+    assert time_error_estimate(lv) > TIME_ERROR_LIMIT > time_error_estimate(lv[1:])
 
 
 def test_failed_time_refinement_keeps_the_result_and_says_so(monkeypatch):
@@ -128,13 +147,14 @@ def test_failed_time_refinement_keeps_the_result_and_says_so(monkeypatch):
 
 
 def test_step_levels_are_exact_for_a_cubic_in_time():
-    """The history of a run at twice or half the steps: every other level, or the half-step
-    levels of the cubic through the last four (exact for a cubic motion)."""
+    """The history of a run at twice, half or a quarter of the steps: the half-step levels of
+    the cubic through the last four (exact for a cubic motion), or every second or fourth."""
     from blade.solver import step_levels
-    t = np.arange(-11, 1)[:, None] * 0.1            # 12 levels of 3 segments, the last at t = 0
+    t = np.arange(-15, 1)[:, None] * 0.1            # 16 levels of 3 segments, the last at t = 0
     motion = lambda t: 0.3 + t - 2 * t**2 + 5 * t**3 * np.array([1.0, -0.5, 2.0])  # noqa: E731
     th = motion(t)
     assert np.allclose(step_levels(th, 0.5), motion(t[[-7, -5, -3, -1]]), atol=1e-14)
+    assert np.allclose(step_levels(th, 0.25), motion(t[[-13, -9, -5, -1]]), atol=1e-14)
     half = np.array([-0.15, -0.1, -0.05, 0.0])[:, None]
     assert np.allclose(step_levels(th, 2), motion(half), atol=1e-14)
     with pytest.raises(ValueError, match="factor"):

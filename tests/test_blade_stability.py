@@ -152,7 +152,7 @@ def test_cycle_cap_reports_averages_over_the_last_waves():
     assert s["force_max"] == pytest.approx(np.mean(last[:, K.CYC_FMAX]), rel=1e-12)
     assert s["tip_excursion"] == pytest.approx(groups["L"] * np.mean(last[:, K.CYC_EXC]) / 2,
                                                rel=1e-12)
-    assert math.isnan(s["window_drift"])    # 6 waves hold no two windows of 4
+    assert s["window_drift"] is None    # 6 waves hold no two windows of 4
 
 
 def test_window_drift_compares_the_last_two_windows():
