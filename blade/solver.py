@@ -59,18 +59,17 @@ MAX_STEP_FACTOR = 64
 GRID_LIMIT = 0.1
 MAX_GRID_REFINEMENTS = 3
 #: time-step check (step doubling): a controlled result whose step the accuracy control had to
-#: refine is solved again from its periodic state at half the steps; with BDF2's order 2 the
-#: error of the finer run is |change| / 3. While that estimate of the relative error of
-#: le_dissipation or le_rms exceeds TIME_ERROR_LIMIT, the step is doubled (up to
-#: MAX_TIME_STEP_FACTOR times the requested steps) and the estimate taken from the last pair.
-#: The predictor correction is a local indicator and misses error that accumulates over a wave:
-#: map point f0011 (Ca 1.5e5) shows 0.006 rad at 7680 steps, yet its le_dissipation is 4.9 %
-#: off the time-converged value there (3840 / 7680 / 15360 / 30720 steps: +19 / +4.9 / +1.1 /
-#: +0.3 %; the estimates 4.5 / 1.2 / 0.3 %; docs/numerics.md). 0.5 % is the single-solve
-#: target of docs/performance.md.
+#: refine is solved again from its periodic state at a half and a quarter of the steps; the step
+#: is doubled while time_error_estimate (BDF2's order 2 on the last three levels) of
+#: le_dissipation or le_rms exceeds TIME_ERROR_LIMIT, up to MAX_TIME_STEP_FACTOR times the
+#: requested steps. The predictor correction is a local indicator and misses error that builds
+#: up over a wave: map point f0011 (Ca 1.5e5) shows 0.006 rad at 7680 steps, yet its
+#: le_dissipation is 4.9 % off the time-converged value there (3840 / 7680 / 15360 / 30720
+#: steps: +19 / +4.9 / +1.1 / +0.3 %; docs/numerics.md). 0.5 % is the single-solve target of
+#: docs/performance.md.
 TIME_ERROR_LIMIT = 0.005
 MAX_TIME_STEP_FACTOR = 256
-#: a check run at half the steps that has not settled by then gives no estimate
+#: a check run at a half or a quarter of the steps that has not settled by then gives no estimate
 TIME_CHECK_MAX_CYCLES = 30
 
 
@@ -285,10 +284,11 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
         ``steps_per_period`` actually used and ``predictor_error`` (largest per-step correction
         of the last cycle, rad).
         Where the control had to refine the step, a time-step check follows (step doubling):
-        the periodic state is run again at half the steps, ``|change| / 3`` of le_dissipation
-        and le_rms estimates the time error (BDF2 is second order), and while it exceeds
-        ``TIME_ERROR_LIMIT`` = 0.5 % the step is doubled, up to 256 times the requested steps
-        (``MAX_TIME_STEP_FACTOR``), each run starting from the last one's periodic state. The
+        the periodic state is run again at a half and a quarter of the steps,
+        :func:`time_error_estimate` of le_dissipation and le_rms gives the time error (BDF2 is
+        second order), and while it exceeds ``TIME_ERROR_LIMIT`` = 0.5 % the step is doubled,
+        up to 256 times the requested steps (``MAX_TIME_STEP_FACTOR``), each run starting from
+        the last one's periodic state. The
         predictor is a local indicator and misses error that builds up over a wave (a
         Ca 1.5e5 field blade: 0.006 rad at 7680 steps, le 4.9 % off). The summary reports
         ``time_error`` (the estimate for the result returned; None where no check ran because
