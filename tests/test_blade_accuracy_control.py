@@ -116,6 +116,26 @@ def test_time_check_finds_the_error_the_predictor_misses():
     assert actual <= auto["time_error"]
 
 
+# stability-map point w0127: Ca 3.8e3, KC 8.5; its time error changes sign between 480 and 960
+W0127 = dict(Ca=3763.98, B=2.0995, KC=8.50737, L=1.72838, S=0.0776992, rho_ratio=0.875796)
+
+
+def test_time_check_is_not_fooled_by_a_sign_change():
+    """w0127 on 32 segments: le_dissipation is 1.5 % low at 480 steps and 2.4 % low at 960 (the
+    predictor control's step), so 480 and 960 agree within 1 % by coincidence. The three-level
+    check must not stop at 960; it must end within 0.5 % of 7680 steps (0.12 % when written,
+    at 3840 steps)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        auto = blade.solve(**W0127, n=32, grid_control=False).summary
+        at960 = blade.solve(**W0127, n=32, steps_per_period=960, accuracy_control=False).summary
+        ref = blade.solve(**W0127, n=32, steps_per_period=7680, accuracy_control=False).summary
+    assert abs(at960["le_dissipation"] / ref["le_dissipation"] - 1) > 0.02
+    assert auto["steps_per_period"] >= 1920 and auto["time_error"] <= TIME_ERROR_LIMIT
+    for k in ("le_dissipation", "le_rms"):
+        assert auto[k] == pytest.approx(ref[k], rel=TIME_ERROR_LIMIT)
+
+
 def test_time_error_estimate_guards_against_a_sign_change():
     """Three levels: the last pair's |change| / 3, and at least the pair before's / 12 (map
     point w0127, n = 128: le_dissipation 0.050115, 0.044974, 0.044671 at 240, 480, 960 steps;
