@@ -26,10 +26,10 @@ cycles, Newton iterations per step, time, le_dissipation, le_rms, tip_excursion,
 le_dissipation and le_rms agree within 2 % between the two runs.
 
 Guards: every solve gets ``max_seconds`` (--max-seconds, default 60 s for the default run;
---ref-max-seconds, default twice that, for the doubled run; a Ca 1.5e5 field blade takes 40 s to
-its time-converged answer at the defaults); as a backstop each point runs in a worker process that the parent
-kills (by its pid) when the point exceeds --timeout seconds (default 300); the point is recorded
-as ``timeout`` and a fresh worker takes over. Two workers at most (--workers).
+--ref-max-seconds, default twice that, for the doubled run; a Ca 1.5e5 field blade takes 44 s to
+its time-converged answer at the defaults); as a backstop each point runs in a worker process
+that the parent kills (by its pid) when the point exceeds --timeout seconds (default 300); the
+point is recorded as ``timeout`` and a fresh worker takes over. Two workers at most (--workers).
 
 Rows are appended to the CSV as they complete (an interrupted sweep loses nothing; --resume
 skips the points already in the file).
@@ -67,11 +67,13 @@ FIELD = dict(Ca=(10.0, 160000.0), B=(1.0, 170.0), KC=(6.0, 1000.0), L=(0.2, 70.0
 B_ZERO_FRACTION = 1.0 / 12.0
 PARAMS = ("Ca", "B", "KC", "L", "S", "rho_ratio")
 AGREE_TOL = 0.02
-TIME_ERROR_LIMIT = 0.005   # blade.solver.TIME_ERROR_LIMIT (not imported: --summary-only needs no solver)
+#: blade.solver.TIME_ERROR_LIMIT (not imported: --summary-only needs no solver)
+TIME_ERROR_LIMIT = 0.005
 QUANT = ("le_dissipation", "le_rms", "tip_excursion")
 
 RUN_FIELDS = ("status", "message", "seconds", "refinements", "steps_used", "n_used", "time_error",
-              "window_drift", "substeps", "cycles", "newton", "le_dissipation", "le_rms", "tip_excursion")
+              "window_drift", "substeps", "cycles", "newton", "le_dissipation", "le_rms",
+              "tip_excursion")
 COLUMNS = (["id", "sample", *PARAMS, "in_field", "category", "agree", "rel_diff_diss",
             "rel_diff_rms", "rel_diff_tip", "point_seconds"]
            + [f"{k}_a" for k in RUN_FIELDS] + [f"{k}_b" for k in RUN_FIELDS])
@@ -128,18 +130,27 @@ def points(args):
 
 
 # --------------------------------------------------------------------------- worker side
-def _solve_one(p, n, steps, tol, max_seconds, added_mass=None):
+def _solve_one(p, n, steps, tol, max_seconds, added_mass=None, limit_scale=1.0):
+    """One solve at the settings given; ``limit_scale`` scales the solver's three control
+    limits (a run twice as fine in time and space has about a quarter of their indicators:
+    O(dt^2) global error, |theta_ss| ds^2), so that the 2x run of a point the controls refine
+    lands on a finer answer, not on the same grid and step as the default run. (Code before
+    the limits were solve parameters: run with --ref-limit-scale 1.)"""
     import warnings
 
+    from blade import solver as S
     from blade.solver import DivergenceError, solve
     d = dict.fromkeys(RUN_FIELDS, "")
+    limits = {} if limit_scale == 1.0 else dict(
+        predictor_limit=S.PREDICTOR_LIMIT * limit_scale, grid_limit=S.GRID_LIMIT * limit_scale,
+        time_error_limit=S.TIME_ERROR_LIMIT * limit_scale)
     t0 = time.perf_counter()
     try:
         with warnings.catch_warnings(record=True) as w:
             warnings.simplefilter("always")
             form = {} if added_mass is None else {"added_mass": added_mass}
             r = solve(**p, n=n, steps_per_period=steps, tol=tol, max_seconds=max_seconds,
-                      **form)
+                      **form, **limits)
         s = r.summary
         msgs = " | ".join(str(x.message) for x in w)
         if not all(math.isfinite(float(s[q])) for q in QUANT):
@@ -178,29 +189,12 @@ def _worker(conn, settings):
         try:
             a = _solve_one(p, settings["n"], settings["steps"], settings["tol"],
                            settings["max_seconds"], settings["added_mass"])
-            b = _with_limits(settings["ref_limit_scale"], _solve_one, p, settings["ref_n"],
-                             settings["ref_steps"], settings["ref_tol"],
-                             settings["ref_max_seconds"], settings["added_mass"])
+            b = _solve_one(p, settings["ref_n"], settings["ref_steps"], settings["ref_tol"],
+                           settings["ref_max_seconds"], settings["added_mass"],
+                           settings["ref_limit_scale"])
             conn.send((pid, a, b, ""))
         except BaseException:  # noqa: BLE001
             conn.send((pid, None, None, traceback.format_exc()[-400:]))
-
-
-def _with_limits(scale, fn, *args):
-    """Run ``fn`` with the solver's accuracy and grid limits scaled by ``scale``: a run twice as
-    fine in time and space has about a quarter of their indicators (O(dt^2) global, |theta_ss|
-    ds^2), so the 2x run of a point the controls refine lands on a finer answer, not on the
-    same grid and step as the default run."""
-    import blade.solver as S
-    names = ("PREDICTOR_LIMIT", "GRID_LIMIT", "TIME_ERROR_LIMIT")
-    keep = {k: getattr(S, k) for k in names}
-    for k in names:
-        setattr(S, k, keep[k] * scale)
-    try:
-        return fn(*args)
-    finally:
-        for k in names:
-            setattr(S, k, keep[k])
 
 
 # --------------------------------------------------------------------------- parent side

@@ -219,7 +219,8 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
           max_newton=DEFAULT_MAX_NEWTON, theta0=None, still_water=False, adapt=True,
           max_seconds=None, bed_gap=0.0, accuracy_control=True, warm_start=True,
           max_refinements=MAX_REFINEMENTS, added_mass=DEFAULT_ADDED_MASS,
-          grid_control=True) -> BladeResult:
+          grid_control=True, predictor_limit=None, grid_limit=None,
+          time_error_limit=None) -> BladeResult:
     """Solve the Luhar & Nepf (2016) dynamic blade model to a periodic steady state.
 
     Parameters
@@ -304,6 +305,12 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
         (Ca >~ 3e4). The summary reports ``n`` used, ``n_requested`` and
         ``grid_refinements``; the returned time series is on the grid used. A refinement that
         fails or meets the wall-time guard keeps the coarser result, with a warning.
+    predictor_limit, grid_limit, time_error_limit : float, optional
+        The limits of the three controls: largest predictor correction [rad], largest
+        ``curvature_jump`` [rad] and estimated relative time error of le; default
+        ``PREDICTOR_LIMIT`` = 0.01, ``GRID_LIMIT`` = 0.1 and ``TIME_ERROR_LIMIT`` = 0.005.
+        Smaller values buy a finer answer at a higher cost (the stability map's comparison
+        run quarters all three).
     bed_gap : float
         Height of the blade base above the bed, over blade length (default 0: the blade grows
         from the bed). The bed is a stiff penalty surface; a blade pushed over lies on it.
@@ -338,7 +345,10 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
                   ramp_cycles=ramp_cycles, newton_tol=newton_tol, max_newton=max_newton,
                   theta0=theta0, still_water=still_water, adapt=adapt, max_seconds=max_seconds,
                   bed_gap=bed_gap, accuracy_control=accuracy_control, warm_start=warm_start,
-                  max_refinements=max_refinements, added_mass=added_mass)
+                  max_refinements=max_refinements, added_mass=added_mass,
+                  predictor_limit=_limit("predictor_limit", predictor_limit, PREDICTOR_LIMIT))
+    grid_limit = _limit("grid_limit", grid_limit, GRID_LIMIT)
+    time_error_limit = _limit("time_error_limit", time_error_limit, TIME_ERROR_LIMIT)
     groups = (Ca, B, KC, L, S, rho_ratio)
     max_steps = MAX_STEP_FACTOR * int(steps_per_period)
     try:
@@ -352,7 +362,7 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
     grid_refinements = 0
     if controlled and grid_control:
         res, caught, grid_refinements = _control_grid(res, caught, groups, kwargs, max_steps,
-                                                      max_seconds, warm_start)
+                                                      max_seconds, warm_start, grid_limit)
     res.summary["grid_refinements"] = grid_refinements
     res.summary["n_requested"] = int(n)
     res.summary["time_refinements"] = 0
@@ -360,20 +370,24 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
     s = res.summary
     if controlled and s["accuracy_refinements"] and not s["accuracy_fallback"] and s["converged"]:
         res, caught = _control_time(res, caught, groups, kwargs, int(steps_per_period),
-                                    max_seconds)
+                                    max_seconds, time_error_limit)
     for w in caught:
         warnings.warn(w.message, w.category, stacklevel=2)
     return res
 
 
-def _control_grid(res, caught, groups, kwargs, max_steps, max_seconds, warm_start):
+def _limit(name, value, default):
+    return default if value is None else require_positive(name, value)
+
+
+def _control_grid(res, caught, groups, kwargs, max_steps, max_seconds, warm_start, limit):
     """The grid control of :func:`solve`: solve again on grids twice as fine while the
-    ``curvature_jump`` of the result exceeds ``GRID_LIMIT``. Returns the result kept, its
-    warnings and the number of refinements."""
+    ``curvature_jump`` of the result exceeds ``limit`` (``GRID_LIMIT`` by default). Returns
+    the result kept, its warnings and the number of refinements."""
     Ca, L = groups[0], groups[3]
     grid_refinements = 0
     seconds = res.summary["seconds"]
-    while res.summary["curvature_jump"] > GRID_LIMIT and grid_refinements < MAX_GRID_REFINEMENTS:
+    while res.summary["curvature_jump"] > limit and grid_refinements < MAX_GRID_REFINEMENTS:
         if max_seconds is not None and seconds >= max_seconds:
             break
         budget = None if max_seconds is None else max_seconds - seconds
@@ -401,11 +415,11 @@ def _control_grid(res, caught, groups, kwargs, max_steps, max_seconds, warm_star
         res, caught = fine, fine_caught
         grid_refinements += 1
     res.summary["seconds"] = seconds
-    if res.summary["curvature_jump"] > GRID_LIMIT:
+    if res.summary["curvature_jump"] > limit:
         caught.append(_runtime_warning(
             f"blade solver could not resolve the bending of this blade on n = "
             f"{res.summary['n']} segments (bend angle changes by "
-            f"{res.summary['curvature_jump']:.3g} rad > {GRID_LIMIT} rad between neighbouring "
+            f"{res.summary['curvature_jump']:.3g} rad > {limit:g} rad between neighbouring "
             f"segments; Ca={Ca:g}, L={L:g}): the result may carry a grid error of several "
             "percent"))
     return res, caught, grid_refinements
@@ -464,11 +478,11 @@ def time_error_estimate(levels):
     return error
 
 
-def _control_time(res, caught, groups, kwargs, steps_requested, max_seconds):
-    """The time-step check of :func:`solve` (step doubling; ``TIME_ERROR_LIMIT``): estimate the
-    time error of ``res`` from runs at a half and a quarter of its steps, and double the step
-    while the estimate exceeds the limit. Every run starts from the periodic state of ``res``
-    or of the last refinement (no start-up)."""
+def _control_time(res, caught, groups, kwargs, steps_requested, max_seconds, limit):
+    """The time-step check of :func:`solve` (step doubling): estimate the time error of ``res``
+    from runs at a half and a quarter of its steps, and double the step while the estimate
+    exceeds ``limit`` (``TIME_ERROR_LIMIT`` by default). Every run starts from the periodic
+    state of ``res`` or of the last refinement (no start-up)."""
     Ca, L = groups[0], groups[3]
     seconds = res.summary["seconds"]
     n = res.summary["n"]
@@ -512,7 +526,7 @@ def _control_time(res, caught, groups, kwargs, steps_requested, max_seconds):
     res.summary["warm_start"] = ",".join(x for x in [res.summary["warm_start"], *checks] if x)
     error = time_error_estimate(levels)
     refinements = 0
-    while error > TIME_ERROR_LIMIT and 2 * steps <= cap:
+    while error > limit and 2 * steps <= cap:
         fine, fine_caught, why = run(2 * steps, step_levels(res.theta, 2), kwargs["max_cycles"])
         if fine is not None:
             seconds += fine.summary["seconds"]
@@ -534,11 +548,11 @@ def _control_time(res, caught, groups, kwargs, steps_requested, max_seconds):
     res.summary["seconds"] = seconds
     res.summary["time_refinements"] = refinements
     res.summary["time_error"] = None if math.isinf(error) else error
-    if error > TIME_ERROR_LIMIT:
+    if error > limit:
         est = "cannot be estimated" if math.isinf(error) else f"is estimated at {100 * error:.2g} %"
         caught.append(_runtime_warning(
             f"blade solver: the time error of le at {steps} steps per period {est} "
-            f"(limit {100 * TIME_ERROR_LIMIT:g} %; Ca={Ca:g}, L={L:g})"))
+            f"(limit {100 * limit:g} %; Ca={Ca:g}, L={L:g})"))
     return res, caught
 
 
@@ -564,7 +578,7 @@ def _runtime_warning(message):
 def _solve_on_grid(Ca, B, KC, L, S, rho_ratio, *, CD, CM, CF, n, steps_per_period, forcing,
                    tol, max_cycles, ramp_cycles, newton_tol, max_newton, theta0, still_water,
                    adapt, max_seconds, bed_gap, accuracy_control, warm_start, max_refinements,
-                   added_mass, max_steps, warm_levels=None) -> BladeResult:
+                   added_mass, max_steps, predictor_limit, warm_levels=None) -> BladeResult:
     """:func:`solve` on one grid of ``n`` segments (time-step control and failure refinements
     only; the step refined up to ``max_steps`` per period). ``warm_levels``: the last four
     angle levels of a periodic state at this step, already on this grid, to start from instead
@@ -620,7 +634,7 @@ def _solve_on_grid(Ca, B, KC, L, S, rho_ratio, *, CD, CM, CF, n, steps_per_perio
                                      newton_tol, int(max_newton), physics, max_seconds, t_start,
                                      bed_gap)
     while True:
-        limit = PREDICTOR_LIMIT if (control and steps < max_steps) else 0.0
+        limit = predictor_limit if (control and steps < max_steps) else 0.0
         out = _run(n, steps, int(max_cycles), 0.0 if warm is not None else float(ramp_cycles),
                    tol, newton_tol, int(max_newton), *physics,
                    warm[3] if warm is not None else th0, still_water, max_seconds, t_start,
@@ -638,7 +652,7 @@ def _solve_on_grid(Ca, B, KC, L, S, rho_ratio, *, CD, CM, CF, n, steps_per_perio
         if status == K.TOO_COARSE:
             # the indicator scales about like dt at such events: jump straight to enough steps
             err = float(out[10][max(cycles - 1, 0), K.CYC_PRED])
-            factor = 2 ** max(1, math.ceil(math.log2(err / PREDICTOR_LIMIT)))
+            factor = 2 ** max(1, math.ceil(math.log2(err / predictor_limit)))
             steps = min(steps * factor, max_steps)
             accuracy_refinements += 1
             continue
@@ -689,10 +703,10 @@ def _solve_on_grid(Ca, B, KC, L, S, rho_ratio, *, CD, CM, CF, n, steps_per_perio
     res.summary["coarse_cycles"] = int(sum(c for m, c, ok in stages if m != n))
     res.summary["accuracy_refinements"] = accuracy_refinements
     res.summary["accuracy_fallback"] = accuracy_fallback
-    if accuracy_fallback or (control and res.summary["predictor_error"] > PREDICTOR_LIMIT):
+    if accuracy_fallback or (control and res.summary["predictor_error"] > predictor_limit):
         warnings.warn(f"blade solver could not resolve the fast motion of this blade (largest "
                       f"predictor correction {res.summary['predictor_error']:.3g} rad > "
-                      f"{PREDICTOR_LIMIT} rad at {steps} steps per period; Ca={Ca:g}, L={L:g}): "
+                      f"{predictor_limit:g} rad at {steps} steps per period; Ca={Ca:g}, L={L:g}): "
                       "the result may carry a time-step error of several percent",
                       RuntimeWarning, stacklevel=2)
     return res

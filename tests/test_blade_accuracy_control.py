@@ -215,3 +215,19 @@ def test_cli_solve_json_reports_the_resolution_used(capsys, w0014_auto):
     assert (fixed["n"], fixed["steps_per_period"], fixed["grid_refinements"]) == (128, 120, 0)
     assert auto["n"] == 512 and auto["n_requested"] == 128
     assert auto["le_dissipation"] == pytest.approx(w0014_auto["le_dissipation"], rel=1e-12)
+
+
+def test_control_limits_are_solve_parameters():
+    """The three limits can be set per solve: a looser time-error limit keeps w0127 at the
+    predictor's 960 steps (estimate 1 %), a tighter predictor limit refines the HDPE blade that
+    the default leaves at 120 steps, and a limit that is not a positive number is refused."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        loose = blade.solve(**W0127, n=32, grid_control=False, time_error_limit=0.02).summary
+    assert loose["steps_per_period"] == 960 and loose["time_refinements"] == 0
+    assert TIME_ERROR_LIMIT < loose["time_error"] <= 0.02
+    tight = blade.solve(**HDPE20, n=32, predictor_limit=1e-4).summary
+    assert tight["steps_per_period"] > 120 and tight["predictor_error"] <= 1e-4
+    for name in ("predictor_limit", "grid_limit", "time_error_limit"):
+        with pytest.raises(ValueError, match=name):
+            blade.solve(**HDPE20, n=16, **{name: -1.0})
