@@ -289,14 +289,12 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
         :func:`time_error_estimate` of le_dissipation and le_rms gives the time error (BDF2 is
         second order), and while it exceeds ``TIME_ERROR_LIMIT`` = 0.5 % the step is doubled,
         up to 256 times the requested steps (``MAX_TIME_STEP_FACTOR``), each run starting from
-        the last one's periodic state. The
-        predictor is a local indicator and misses error that builds up over a wave (a
-        Ca 1.5e5 field blade: 0.006 rad at 7680 steps, le 4.9 % off). The summary reports
-        ``time_error`` (the estimate for the result returned; None where no check ran because
-        the step was not refined, or where none could be made, with a warning) and
-        ``time_refinements``. A
-        refinement that fails, does not become periodic or meets the wall-time guard keeps
-        the last result, with a warning.
+        the last one's periodic state. The predictor is a local indicator and misses error
+        that builds up over a wave (a Ca 1.5e5 field blade: 0.006 rad at 7680 steps, le 4.9 %
+        off). The summary reports ``time_error`` (the estimate for the result returned; None
+        where no check ran because the step was not refined, or where none could be made,
+        with a warning) and ``time_refinements``. A refinement that fails, does not become
+        periodic or meets the wall-time guard keeps the last result, with a warning.
     grid_control : bool
         With ``accuracy_control``: solve again on a grid twice as fine (up to 3 times, from the
         coarser grid's periodic state and step) while the bend angle changes by more than
@@ -513,9 +511,10 @@ def _control_time(res, caught, groups, kwargs, steps_requested, max_seconds, lim
     checks = []
     for factor in (0.5, 0.25):
         # cheap: a fraction of the steps, from the periodic state; its state is not carried on
-        if steps * factor < 8:
+        k = round(1 / factor)
+        if steps % k or steps // k < 8:   # every k-th level must be the history at steps / k
             break
-        low, _, why = run(int(steps * factor), step_levels(res.theta, factor),
+        low, _, why = run(steps // k, step_levels(res.theta, factor),
                           min(kwargs["max_cycles"], TIME_CHECK_MAX_CYCLES))
         if low is not None:
             seconds += low.summary["seconds"]
