@@ -70,7 +70,9 @@ MAX_GRID_REFINEMENTS = 3
 TIME_ERROR_LIMIT = 0.005
 MAX_TIME_STEP_FACTOR = 256
 #: a check run at a half or a quarter of the steps that has not settled by then gives no estimate
+#: (and each grid of the grid control is probed for this many waves before it runs on)
 TIME_CHECK_MAX_CYCLES = 30
+GRID_PROBE_CYCLES = 30
 
 
 def control_limits():
@@ -349,18 +351,30 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
     time_error_limit = _limit("time_error_limit", time_error_limit, TIME_ERROR_LIMIT)
     groups = (Ca, B, KC, L, S, rho_ratio)
     max_steps = MAX_STEP_FACTOR * int(steps_per_period)
+    controlled = accuracy_control and theta0 is None and not still_water
+    # with the grid control, each grid is first run for GRID_PROBE_CYCLES waves at most: a
+    # blade that is not periodic on a grid too coarse for it need not run to the cycle cap
+    # there before the grid control refines; the grid kept then runs on to the cap
+    probing = controlled and grid_control and int(max_cycles) > GRID_PROBE_CYCLES
+    probe = {**kwargs, "max_cycles": GRID_PROBE_CYCLES} if probing else kwargs
     try:
         res, caught = _caught(_solve_on_grid, *groups, n=n, steps_per_period=steps_per_period,
-                              max_steps=max_steps, **kwargs)
+                              max_steps=max_steps, **probe)
     except Exception as e:
         for w in getattr(e, "caught_warnings", ()):
             warnings.warn(w.message, w.category, stacklevel=2)
         raise
-    controlled = accuracy_control and theta0 is None and not still_water
     grid_refinements = 0
     if controlled and grid_control:
-        res, caught, grid_refinements = _control_grid(res, caught, groups, kwargs, max_steps,
+        res, caught, grid_refinements = _control_grid(res, caught, groups, probe, max_steps,
                                                       max_seconds, warm_start, grid_limit)
+        if probing and res.summary["stopped_by"] == "cycle_cap":
+            res, caught = _run_on(res, caught, groups, kwargs, max_steps, max_seconds)
+            # the bend of a blade that never repeats wanders: judge the grid again at the cap
+            res, caught, more = _control_grid(res, caught, groups, kwargs, max_steps,
+                                              max_seconds, warm_start, grid_limit,
+                                              MAX_GRID_REFINEMENTS - grid_refinements)
+            grid_refinements += more
     res.summary["grid_refinements"] = grid_refinements
     res.summary["n_requested"] = int(n)
     res.summary["time_refinements"] = 0
@@ -374,18 +388,43 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
     return res
 
 
+def _run_on(res, caught, groups, kwargs, max_steps, max_seconds):
+    """Continue a run that the grid probe stopped, on its grid and step and from its last
+    levels, to the cycle cap (``kwargs["max_cycles"]`` waves in all)."""
+    seconds = res.summary["seconds"]
+    left = int(kwargs["max_cycles"]) - res.summary["cycles"]
+    try:
+        more, more_caught = _caught(
+            _solve_on_grid, *groups, n=res.summary["n"],
+            steps_per_period=res.summary["steps_per_period"], max_steps=max_steps,
+            warm_levels=np.ascontiguousarray(res.theta[-4:]),
+            **{**kwargs, "max_cycles": left,
+               "max_seconds": None if max_seconds is None else max_seconds - seconds})
+    except DivergenceError as e:
+        caught.append(_runtime_warning(
+            f"blade solver: the run past the first {res.summary['cycles']} waves failed ({e}); "
+            "the result of those waves is kept"))
+        return res, caught
+    _account_for(more, res)
+    more.summary["accuracy_refinements"] += res.summary["accuracy_refinements"]
+    more.summary["seconds"] += seconds
+    return more, more_caught
+
+
 def _limit(name, value, default):
     return default if value is None else require_positive(name, value)
 
 
-def _control_grid(res, caught, groups, kwargs, max_steps, max_seconds, warm_start, limit):
+def _control_grid(res, caught, groups, kwargs, max_steps, max_seconds, warm_start, limit,
+                  max_refinements=MAX_GRID_REFINEMENTS):
     """The grid control of :func:`solve`: solve again on grids twice as fine while the
-    ``curvature_jump`` of the result exceeds ``limit`` (``GRID_LIMIT`` by default). Returns
-    the result kept, its warnings and the number of refinements."""
+    ``curvature_jump`` of the result exceeds ``limit`` (``GRID_LIMIT`` by default), at most
+    ``max_refinements`` times. Returns the result kept, its warnings and the number of
+    refinements."""
     Ca, L = groups[0], groups[3]
     grid_refinements = 0
     seconds = res.summary["seconds"]
-    while res.summary["curvature_jump"] > limit and grid_refinements < MAX_GRID_REFINEMENTS:
+    while res.summary["curvature_jump"] > limit and grid_refinements < max_refinements:
         if max_seconds is not None and seconds >= max_seconds:
             break
         budget = None if max_seconds is None else max_seconds - seconds
