@@ -231,3 +231,26 @@ def test_control_limits_are_solve_parameters():
     for name in ("predictor_limit", "grid_limit", "time_error_limit"):
         with pytest.raises(ValueError, match=name):
             blade.solve(**HDPE20, n=16, **{name: -1.0})
+
+
+def test_grid_probe_runs_on_exactly_and_refines_early(monkeypatch):
+    """With the grid control each grid is probed first (30 waves; 10 here). A run that is not
+    periodic by then continues from its last levels to the cycle cap on the same trajectory
+    (the same figures as one run straight through, to 1e-6; a restart or wrong levels would
+    show the start-up transient, 1e-3), and a grid the control rejects is left after the probe,
+    not after the cap. (tol 1e-12 keeps the HDPE blade on 32 segments from being 'periodic' in
+    20 waves.)"""
+    import blade.solver as S
+    monkeypatch.setattr(S, "GRID_PROBE_CYCLES", 10)
+    kw = dict(n=32, tol=1e-12, max_cycles=20)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        probed = blade.solve(**HDPE20, **kw).summary
+        straight = blade.solve(**HDPE20, **kw, grid_control=False).summary
+        refined = blade.solve(**HDPE20, **kw, grid_limit=1e-9).summary
+    assert probed["warm_start"] == "32x10" and probed["cycles"] == 10
+    assert straight["cycles"] == 20 and not probed["converged"] and not straight["converged"]
+    for k in ("le_dissipation", "le_rms", "tip_excursion", "force_max"):
+        assert probed[k] == pytest.approx(straight[k], rel=1e-6)
+    assert refined["n"] == 256 and refined["grid_refinements"] == 3
+    assert refined["warm_start"].startswith("32x10,64x10,128x10")
