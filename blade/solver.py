@@ -394,21 +394,26 @@ def _run_on(res, caught, groups, kwargs, max_steps, max_seconds):
     seconds = res.summary["seconds"]
     left = int(kwargs["max_cycles"]) - res.summary["cycles"]
     try:
-        more, more_caught = _caught(
-            _solve_on_grid, *groups, n=res.summary["n"],
-            steps_per_period=res.summary["steps_per_period"], max_steps=max_steps,
-            warm_levels=np.ascontiguousarray(res.theta[-4:]),
-            **{**kwargs, "max_cycles": left,
-               "max_seconds": None if max_seconds is None else max_seconds - seconds})
+        more, more_caught = _rerun(groups, kwargs, max_seconds, seconds, n=res.summary["n"],
+                                   steps_per_period=res.summary["steps_per_period"],
+                                   max_steps=max_steps, max_cycles=left,
+                                   warm_levels=np.ascontiguousarray(res.theta[-4:]))
     except DivergenceError as e:
         caught.append(_runtime_warning(
             f"blade solver: the run past the first {res.summary['cycles']} waves failed ({e}); "
             "the result of those waves is kept"))
         return res, caught
     _account_for(more, res)
-    more.summary["accuracy_refinements"] += res.summary["accuracy_refinements"]
     more.summary["seconds"] += seconds
     return more, more_caught
+
+
+def _rerun(groups, kwargs, max_seconds, spent, **settings):
+    """One more run of the controls (:func:`_solve_on_grid` with ``settings`` over
+    ``kwargs``), with what is left of the wall-time guard after ``spent`` seconds; returns the
+    result and its warnings (:func:`_caught`)."""
+    left = None if max_seconds is None else max_seconds - spent
+    return _caught(_solve_on_grid, *groups, **{**kwargs, "max_seconds": left, **settings})
 
 
 def _limit(name, value, default):
@@ -427,15 +432,14 @@ def _control_grid(res, caught, groups, kwargs, max_steps, max_seconds, warm_star
     while res.summary["curvature_jump"] > limit and grid_refinements < max_refinements:
         if max_seconds is not None and seconds >= max_seconds:
             break
-        budget = None if max_seconds is None else max_seconds - seconds
         try:
             # at the step the coarser grid needed (the control then only has to check
             # it) and from its periodic state (the finer grid only settles the difference)
-            fine, fine_caught = _caught(
-                _solve_on_grid, *groups, n=2 * res.summary["n"],
+            fine, fine_caught = _rerun(
+                groups, kwargs, max_seconds, seconds, n=2 * res.summary["n"],
                 steps_per_period=res.summary["steps_per_period"], max_steps=max_steps,
                 warm_levels=regrid_angles(res.theta[-4:], 2 * res.summary["n"])
-                if warm_start else None, **{**kwargs, "max_seconds": budget})
+                if warm_start else None)
         except DivergenceError as e:
             caught.append(_runtime_warning(
                 f"blade solver: the grid refinement to n = {2 * res.summary['n']} failed "
@@ -448,7 +452,6 @@ def _control_grid(res, caught, groups, kwargs, max_steps, max_seconds, warm_star
                 f"{fine.summary['n']}; the result on n = {res.summary['n']} is kept"))
             break
         _account_for(fine, res)
-        fine.summary["accuracy_refinements"] += res.summary["accuracy_refinements"]
         res, caught = fine, fine_caught
         grid_refinements += 1
     res.summary["seconds"] = seconds
@@ -464,10 +467,17 @@ def _control_grid(res, caught, groups, kwargs, max_steps, max_seconds, warm_star
 
 def _account_for(fine, coarse):
     """Book the work of a coarser run that ``fine`` replaces into ``fine``'s summary, as the
-    warm-start stages (grid x periods, "@steps" where the step differs)."""
+    warm-start stages (grid x periods, "@steps" where the step differs), and carry over the
+    accuracy control's refinements."""
     s = coarse.summary
-    fine.summary["warm_start"] = ",".join(x for x in (s["warm_start"], _stage(s, fine)) if x)
+    fine.summary["warm_start"] = _stages(s["warm_start"], _stage(s, fine))
     fine.summary["coarse_cycles"] = s["coarse_cycles"] + s["cycles"]
+    fine.summary["accuracy_refinements"] += s["accuracy_refinements"]
+
+
+def _stages(*labels):
+    """The ``warm_start`` string: the non-empty stage labels, comma-separated."""
+    return ",".join(x for x in labels if x)
 
 
 def _stage(s, final):
@@ -526,17 +536,13 @@ def _control_time(res, caught, groups, kwargs, steps_requested, max_seconds, lim
     cap = MAX_TIME_STEP_FACTOR * steps_requested
     fixed = {**kwargs, "accuracy_control": False, "adapt": False, "warm_start": False}
 
-    def budget():
-        return None if max_seconds is None else max_seconds - seconds
-
     def run(steps, levels, max_cycles):
-        if max_seconds is not None and budget() <= 0:
+        if max_seconds is not None and seconds >= max_seconds:
             return None, [], "the wall-time guard"
         try:
-            out, out_caught = _caught(_solve_on_grid, *groups, n=n, steps_per_period=steps,
-                                      max_steps=steps, warm_levels=levels,
-                                      **{**fixed, "max_seconds": budget(),
-                                         "max_cycles": max_cycles})
+            out, out_caught = _rerun(groups, fixed, max_seconds, seconds, n=n,
+                                     steps_per_period=steps, max_steps=steps,
+                                     warm_levels=levels, max_cycles=max_cycles)
         except DivergenceError as e:
             return None, [], f"a failure ({e})"
         if out.summary["stopped_by"] == "wall_time":
@@ -561,7 +567,7 @@ def _control_time(res, caught, groups, kwargs, steps_requested, max_seconds, lim
         if why is not None:
             break
         levels.insert(0, low.summary)
-    res.summary["warm_start"] = ",".join(x for x in [res.summary["warm_start"], *checks] if x)
+    res.summary["warm_start"] = _stages(res.summary["warm_start"], *checks)
     error = time_error_estimate(levels)
     refinements = 0
     while error > limit and 2 * steps <= cap:
@@ -574,7 +580,7 @@ def _control_time(res, caught, groups, kwargs, steps_requested, max_seconds, lim
                 f"({why} at {2 * steps}); that result is kept"))
             break
         _account_for(fine, res)
-        for k in ("accuracy_refinements", "grid_refinements", "n_requested"):
+        for k in ("grid_refinements", "n_requested"):
             fine.summary[k] = res.summary[k]
         # the warnings of res (a grid it could not refine, ...) hold for fine too
         known = {str(w.message) for w in caught}

@@ -148,15 +148,21 @@ def test_time_error_estimate_guards_against_a_sign_change():
     assert time_error_estimate(lv) > TIME_ERROR_LIMIT > time_error_estimate(lv[1:])
 
 
-def test_failed_time_refinement_keeps_the_result_and_says_so(monkeypatch):
+def _fail_runs_where(monkeypatch, fails):
+    """Make every run of the solver's controls whose settings satisfy ``fails`` (a predicate
+    on the keyword arguments of ``_solve_on_grid``) raise a stand-in DivergenceError."""
     import blade.solver as S
     real = S._solve_on_grid
 
-    def failing_above_1920_steps(*a, steps_per_period, **k):
-        if steps_per_period > 1920:
+    def stand_in(*a, **k):
+        if fails(k):
             raise DivergenceError("stand-in failure", time=0.0, cycle=1, params={})
-        return real(*a, steps_per_period=steps_per_period, **k)
-    monkeypatch.setattr(S, "_solve_on_grid", failing_above_1920_steps)
+        return real(*a, **k)
+    monkeypatch.setattr(S, "_solve_on_grid", stand_in)
+
+
+def test_failed_time_refinement_keeps_the_result_and_says_so(monkeypatch):
+    _fail_runs_where(monkeypatch, lambda k: k["steps_per_period"] > 1920)
     with pytest.warns(RuntimeWarning) as rec:
         s = blade.solve(**W0014, n=64, grid_control=False).summary
     msgs = [str(w.message) for w in rec]
@@ -182,14 +188,7 @@ def test_step_levels_are_exact_for_a_cubic_in_time():
 
 
 def test_failed_grid_refinement_keeps_the_coarser_result_and_says_so(monkeypatch):
-    import blade.solver as S
-    real = S._solve_on_grid
-
-    def failing_on_fine_grids(*a, n, **k):
-        if n > 128:
-            raise DivergenceError("stand-in failure", time=0.0, cycle=1, params={})
-        return real(*a, n=n, **k)
-    monkeypatch.setattr(S, "_solve_on_grid", failing_on_fine_grids)
+    _fail_runs_where(monkeypatch, lambda k: k["n"] > 128)
     with pytest.warns(RuntimeWarning) as rec:
         s = blade.solve(**W0014).summary
     msgs = [str(w.message) for w in rec]
