@@ -18,6 +18,7 @@ from .forcing import Forcing, sinusoid, linear_wave
 from .model import (check_groups, dimensionless_groups, second_moment_of_area, RHO_FRESHWATER,
                     GRAVITY)
 from ._validate import require_positive
+from .averages import window_figures, mean_error_estimate, LE_ERROR_FLOOR
 
 SOLVER_VERSION = "1.6"   # 1.2 warm start, subharmonic states; 1.3 cap averages; 1.4 cap means,
 #                           not envelopes; 1.5 damped (inelastic) bed contact; 1.6 added mass on
@@ -73,12 +74,24 @@ MAX_TIME_STEP_FACTOR = 256
 #: (and each grid of the grid control is probed for this many waves before it runs on)
 TIME_CHECK_MAX_CYCLES = 30
 GRID_PROBE_CYCLES = 30
+#: steady means: a controlled run that reaches the cycle cap without a periodic state (a blade
+#: whose response never repeats, as stability-map points f0063 and f0140) runs on from there and
+#: reports the means of its per-wave figures over the waves after the cap, once
+#: averages.mean_error_estimate (batch means) puts the standard error of le_dissipation and
+#: le_rms below MEAN_ERROR_LIMIT; first MEAN_MIN_CYCLES waves, then as many as the estimate
+#: asks for, at most MEAN_MAX_CYCLES. f0140's per-wave power scatters by 7 % and its tip
+#: excursion by 29 %: its 10-wave means at the cap were 1.5 % off its 600-wave means, which
+#: the 2x run's agree with within 0.5 %.
+MEAN_ERROR_LIMIT = 0.005
+MEAN_MIN_CYCLES = 50
+MEAN_MAX_CYCLES = 600
 
 
 def control_limits():
     """The limits of the accuracy and grid controls, which move the answer of a controlled
     solve (cache keys and table fingerprints carry them; ``SOLVER_VERSION`` does not)."""
-    return [PREDICTOR_LIMIT, GRID_LIMIT, MAX_STEP_FACTOR, TIME_ERROR_LIMIT, MAX_TIME_STEP_FACTOR]
+    return [PREDICTOR_LIMIT, GRID_LIMIT, MAX_STEP_FACTOR, TIME_ERROR_LIMIT, MAX_TIME_STEP_FACTOR,
+            LE_ERROR_FLOOR, MEAN_ERROR_LIMIT, MEAN_MAX_CYCLES]
 #: a run that reaches the cycle cap without a periodic state reports averages over this many
 #: last waves (fewer if the run was shorter). Longer windows average out more of a wandering
 #: response but take in more of a slow transient (30 waves put a slowly settling field blade
@@ -222,7 +235,7 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
           max_seconds=None, bed_gap=0.0, accuracy_control=True, warm_start=True,
           max_refinements=MAX_REFINEMENTS, added_mass=DEFAULT_ADDED_MASS,
           grid_control=True, predictor_limit=None, grid_limit=None,
-          time_error_limit=None) -> BladeResult:
+          time_error_limit=None, steady_means=True, mean_error_limit=None) -> BladeResult:
     """Solve the Luhar & Nepf (2016) dynamic blade model to a periodic steady state.
 
     Parameters
@@ -258,12 +271,14 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
         periodic too: the summary then reports ``period_multiple = k`` and its figures cover the
         k waves (RMS and power over them, the largest force and the whole tip range); the stored
         time series (``to_dataset``) is the last wave. A run that reaches ``max_cycles`` without
-        either reports the means of the per-wave figures over its last 10 waves
-        (``averaged_cycles``), flagged ``converged = False``; ``window_drift`` is then the
-        relative change of the force RMS and the power from the window before (None if the
-        run was shorter than two windows): whether those averages are steady.
+        either runs on to steady means (``steady_means``); without that it reports the means
+        of the per-wave figures over its last 10 waves (``averaged_cycles``), flagged
+        ``converged = False``; ``window_drift`` is then the relative change of the force RMS
+        and the power from the window before (None if the run was shorter than two windows):
+        whether those averages are steady.
     max_cycles : int
-        Cycle cap; a run that reaches it returns with ``converged = False`` and a warning.
+        Cycle cap; a run that reaches it without a periodic state runs on to steady means
+        (``steady_means``) or returns with ``converged = False`` and a warning.
     ramp_cycles : float
         Length of the smooth start-up ramp of the forcing, in periods.
     theta0 : array_like, optional
@@ -305,12 +320,32 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
         (Ca >~ 3e4). The summary reports ``n`` used, ``n_requested`` and
         ``grid_refinements``; the returned time series is on the grid used. A refinement that
         fails or meets the wall-time guard keeps the coarser result, with a warning.
-    predictor_limit, grid_limit, time_error_limit : float, optional
-        The limits of the three controls: largest predictor correction [rad], largest
-        ``curvature_jump`` [rad] and estimated relative time error of le; default
-        ``PREDICTOR_LIMIT`` = 0.01, ``GRID_LIMIT`` = 0.1 and ``TIME_ERROR_LIMIT`` = 0.005.
-        Smaller values buy a finer answer at a higher cost (the stability map's comparison
-        run quarters all three).
+    steady_means : bool
+        With ``accuracy_control``: a blade that reaches the cycle cap without a periodic state
+        (a response that never repeats: the blade flips from side to side at random, as a few
+        very flexible field blades do) runs on from there, on the same grid and step, and its
+        figures are the means of the per-wave figures over the waves past the cap (the typical
+        wave; ``le_max`` and ``tip_excursion`` from the per-wave largest force and tip range),
+        once their statistical error allows: first ``MEAN_MIN_CYCLES`` = 50 waves, then as
+        many as :func:`blade.averages.mean_error_estimate` (batch means) asks for until the
+        standard error of le_dissipation and le_rms is below ``mean_error_limit``, at most
+        ``MEAN_MAX_CYCLES`` = 600. The result is then ``converged`` with ``stopped_by =
+        "steady_means"``, ``period_multiple = 0`` (no period), ``averaged_cycles`` the waves
+        averaged, ``mean_error`` the estimate (None for a periodic result) and
+        ``window_drift`` the change of the means from the window's first half to its second;
+        ``cycle_metrics`` holds every wave on the final grid. If the error stays above the
+        limit (or a run fails or meets the wall-time guard) the means so far are returned,
+        flagged ``converged = False``, with a warning. A run that becomes periodic after all
+        is returned as such. No time-step check is made on such means (``time_error`` None).
+    predictor_limit, grid_limit, time_error_limit, mean_error_limit : float, optional
+        The limits of the four controls: largest predictor correction [rad], largest
+        ``curvature_jump`` [rad], estimated relative time error of le, and relative standard
+        error of the steady means; default ``PREDICTOR_LIMIT`` = 0.01, ``GRID_LIMIT`` = 0.1,
+        ``TIME_ERROR_LIMIT`` = 0.005 and ``MEAN_ERROR_LIMIT`` = 0.005. Errors of le are
+        relative to ``max(|le|, LE_ERROR_FLOOR)`` = 0.01 (a blade that removes almost nothing
+        is judged in absolute terms). Smaller values buy a finer answer at a higher cost (the
+        stability map's comparison run quarters the first three; the fourth is no
+        discretisation error).
     bed_gap : float
         Height of the blade base above the bed, over blade length (default 0: the blade grows
         from the bed). The bed is a stiff penalty surface; a blade pushed over lies on it.
@@ -349,6 +384,7 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
                   predictor_limit=_limit("predictor_limit", predictor_limit, PREDICTOR_LIMIT))
     grid_limit = _limit("grid_limit", grid_limit, GRID_LIMIT)
     time_error_limit = _limit("time_error_limit", time_error_limit, TIME_ERROR_LIMIT)
+    mean_error_limit = _limit("mean_error_limit", mean_error_limit, MEAN_ERROR_LIMIT)
     groups = (Ca, B, KC, L, S, rho_ratio)
     max_steps = MAX_STEP_FACTOR * int(steps_per_period)
     controlled = accuracy_control and theta0 is None and not still_water
@@ -383,6 +419,8 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
     if controlled and s["accuracy_refinements"] and not s["accuracy_fallback"] and s["converged"]:
         res, caught = _control_time(res, caught, groups, kwargs, int(steps_per_period),
                                     max_seconds, time_error_limit)
+    if controlled and steady_means and res.summary["stopped_by"] == "cycle_cap":
+        res, caught = _control_mean(res, caught, groups, kwargs, max_seconds, mean_error_limit)
     for w in caught:
         warnings.warn(w.message, w.category, stacklevel=2)
     return res
@@ -487,8 +525,10 @@ def _stage(s, final):
 
 
 def _relative_change(a, b):
-    """Largest relative change of le_dissipation and le_rms from summary ``a`` to ``b``."""
-    return max(abs(a[k] - b[k]) / max(abs(b[k]), 1e-300) for k in ("le_dissipation", "le_rms"))
+    """Largest relative change of le_dissipation and le_rms from summary ``a`` to ``b``
+    (relative to ``max(|le|, LE_ERROR_FLOOR)``)."""
+    return max(abs(a[k] - b[k]) / max(abs(b[k]), LE_ERROR_FLOOR)
+               for k in ("le_dissipation", "le_rms"))
 
 
 def step_levels(theta_cycle, factor):
@@ -598,6 +638,99 @@ def _control_time(res, caught, groups, kwargs, steps_requested, max_seconds, lim
             f"blade solver: the time error of le at {steps} steps per period {est} "
             f"(limit {100 * limit:g} %; Ca={Ca:g}, L={L:g})"))
     return res, caught
+
+
+def _control_mean(res, caught, groups, kwargs, max_seconds, limit):
+    """The steady means of :func:`solve`: run a result that reached the cycle cap without a
+    periodic state on from its last levels (same grid and step) and report the means of the
+    per-wave figures over the waves after the cap, once :func:`mean_error_estimate` of them is
+    below ``limit`` (``MEAN_ERROR_LIMIT`` by default): ``converged`` then, with
+    ``stopped_by = "steady_means"``. A run on that becomes periodic after all is returned as
+    such. Where the estimate stays above the limit by ``MEAN_MAX_CYCLES`` waves, or a run fails
+    or meets the wall-time guard, the means so far are reported, flagged ``converged = False``.
+    """
+    Ca, L = groups[0], groups[3]
+    s = res.summary
+    seconds = s["seconds"]
+    fixed = {**kwargs, "accuracy_control": False, "adapt": False, "warm_start": False}
+    rows, last, why = [], res, None
+    error = math.inf
+    while sum(map(len, rows)) < MEAN_MAX_CYCLES:
+        have = sum(map(len, rows))
+        # the standard error falls like 1/sqrt(waves): ask for the waves the estimate needs
+        want = MEAN_MIN_CYCLES if not have else \
+            math.ceil(have * min(4.0, max(1.25, 1.2 * (error / limit) ** 2)))
+        if max_seconds is not None and seconds >= max_seconds:
+            why = "the wall-time guard"
+            break
+        try:
+            more, _ = _rerun(groups, fixed, max_seconds, seconds, n=s["n"],
+                             steps_per_period=s["steps_per_period"],
+                             max_steps=s["steps_per_period"],
+                             max_cycles=min(want, MEAN_MAX_CYCLES) - have,
+                             warm_levels=np.ascontiguousarray(last.theta[-4:]))
+        except DivergenceError as e:
+            why = f"a failure ({e})"
+            break
+        seconds += more.summary["seconds"]
+        if more.summary["converged"]:   # periodic after all: a result like any other
+            _continues(more, res, have + more.summary["cycles"], seconds)
+            return more, [w for w in caught if not _is_cap_warning(w)]
+        rows.append(more.cycle_metrics)
+        last = more
+        if more.summary["stopped_by"] == "wall_time":
+            why = "the wall-time guard"
+            break
+        error = mean_error_estimate(np.concatenate(rows), s["rigid_power"], s["rigid_force_rms"])
+        if error <= limit:
+            break
+    if not rows:
+        caught.append(_runtime_warning(
+            f"blade solver: no steady means past the cycle cap ({why}); the means of the last "
+            "waves before it are kept"))
+        return res, caught
+    window = np.concatenate(rows)
+    out = last
+    _continues(out, res, len(window), seconds)
+    out.cycle_metrics = np.concatenate([res.cycle_metrics, window])
+    f = window_figures(window)
+    steady = error <= limit
+    half = len(window) // 2
+    out.summary.update(
+        force_rms=f["force_rms"], force_max=f["force_max"], power=f["power"],
+        dissipation=f["dissipation"], tip_excursion=float(L * f["tip_range"] / 2.0),
+        le_rms=_ratio(f["force_rms"], s["rigid_force_rms"]),
+        le_max=_ratio(f["force_max"], s["rigid_force_max"]),
+        le_dissipation=_ratio(f["power"], s["rigid_power"]),
+        le_drag_dissipation=_ratio(f["dissipation"], s["rigid_dissipation"]),
+        converged=steady,
+        stopped_by="steady_means" if steady else "cycle_cap", period_multiple=0,
+        averaged_cycles=len(window), mean_error=None if math.isinf(error) else error,
+        window_drift=_drift(window[half:], window[:half]) if half else None)
+    caught = [w for w in caught if not _is_cap_warning(w)]
+    if not steady:
+        est = "cannot be estimated" if math.isinf(error) else f"is {100 * error:.2g} %"
+        caught.append(_runtime_warning(
+            f"blade solver: this blade has no periodic state (Ca={Ca:g}, L={L:g}), and the "
+            f"standard error of its means over {len(window)} waves past the cycle cap {est} "
+            f"(limit {100 * limit:g} %{'; stopped by ' + why if why else ''}); result flagged "
+            "converged=False"))
+    return out, caught
+
+
+def _continues(run_on, res, waves, seconds):
+    """Book ``run_on``, ``waves`` waves that continue ``res`` on its grid and step, as part of
+    the same run: its stages, refinements and controls, and the cycles and time of both."""
+    for k in ("warm_start", "coarse_cycles", "refinements", "accuracy_refinements",
+              "accuracy_fallback", "grid_refinements", "n_requested", "time_refinements",
+              "time_error"):
+        run_on.summary[k] = res.summary[k]
+    run_on.summary["cycles"] = res.summary["cycles"] + waves
+    run_on.summary["seconds"] = seconds
+
+
+def _is_cap_warning(w):
+    return str(w.message).startswith("blade solver hit the cycle cap")
 
 
 def _caught(fn, *args, **kwargs):
@@ -837,6 +970,17 @@ def _run(n, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton, Ca, B, 
             substeps)
 
 
+def _ratio(a, b):
+    return a / b if abs(b) > 1e-300 else float("nan")
+
+
+def _drift(now, before):
+    """Relative change of the force RMS and the power of the waves ``now`` from ``before``."""
+    a, b = window_figures(now), window_figures(before)
+    return float(max(abs(_ratio(a["force_rms"], b["force_rms"]) - 1),
+                     abs(_ratio(a["power"], b["power"]) - 1)))
+
+
 def _result(out, params, forcing, n, steps, refinements, seconds, status, still_water):
     _, cycles, fail_step, newton_total, newton_max, rec, th, xr, xi, ten, cyc, substeps = out
     converged = status == K.OK
@@ -862,7 +1006,6 @@ def _result(out, params, forcing, n, steps, refinements, seconds, status, still_
     tip = rec[:, K.REC_TIPX]
     tip_range = float(tip.max() - tip.min())
     L = params["L"]
-    tiny = 1e-300
     ncyc = int(min(cycles, cyc.shape[0]))
     period = int(cyc[ncyc - 1, K.CYC_PERIOD]) if (converged and ncyc) else 1
     window = period
@@ -874,32 +1017,18 @@ def _result(out, params, forcing, n, steps, refinements, seconds, status, still_
         # a response that repeats every `period` waves, or one that does not repeat: the figures
         # cover the last `window` waves (the stored time series is the last wave only; the rigid
         # reference repeats every wave; force_mean and predictor_error stay of the last wave)
-        last = cyc[ncyc - window:ncyc]
-        rms = float(np.sqrt(np.mean(last[:, K.CYC_RMS] ** 2)))
-        P = float(np.mean(last[:, K.CYC_POWER]))
-        Dv = float(np.mean(last[:, K.CYC_DISS]))
-        if period > 1:
-            # one state of k waves: its maximum force and its whole tip range
-            fmax = float(np.max(last[:, K.CYC_FMAX]))
-            tip_range = float(np.max(last[:, K.CYC_TIPMAX]) - np.min(last[:, K.CYC_TIPMIN]))
-        else:
-            # no repeating state: the typical wave, i.e. the means of the per-wave figures
-            # (an envelope would grow with the window)
-            fmax = float(np.mean(last[:, K.CYC_FMAX]))
-            tip_range = float(np.mean(last[:, K.CYC_EXC]))
+        f = window_figures(cyc[ncyc - window:ncyc], period)
+        rms, fmax, P, Dv = f["force_rms"], f["force_max"], f["power"], f["dissipation"]
+        tip_range = f["tip_range"]
 
-    def ratio(a, b):
-        return a / b if abs(b) > tiny else float("nan")
+    ratio = _ratio
 
     # how much the figures moved from the window before (the k waves before a k-wave periodic
     # state: < tol; for a response that never repeats, whether its averages are steady)
     drift = None
     if ncyc >= 2 * window and not still_water:
         now, before = cyc[ncyc - window:ncyc], cyc[ncyc - 2 * window:ncyc - window]
-        drift = float(max(abs(ratio(np.sqrt(np.mean(now[:, K.CYC_RMS] ** 2)),
-                                    np.sqrt(np.mean(before[:, K.CYC_RMS] ** 2))) - 1),
-                          abs(ratio(np.mean(now[:, K.CYC_POWER]),
-                                    np.mean(before[:, K.CYC_POWER])) - 1)))
+        drift = _drift(now, before)
 
     summary = {
         "force_rms": rms,
@@ -927,6 +1056,7 @@ def _result(out, params, forcing, n, steps, refinements, seconds, status, still_
         "period_multiple": period,
         "averaged_cycles": window,
         "window_drift": drift,
+        "mean_error": None,
         "seconds": float(seconds),
         "steps_per_period": int(steps),
         "n": int(n),

@@ -7,6 +7,7 @@ import pytest
 
 import blade
 from blade.solver import GRID_LIMIT, PREDICTOR_LIMIT, TIME_ERROR_LIMIT, DivergenceError
+from blade.averages import LE_ERROR_FLOOR
 
 # stability-map point f0039: Ca 3.5e4, L 0.37, laid flat and turned over every half wave
 FIELD = dict(Ca=34930.3, B=4.10438, KC=144.329, L=0.367341, S=0.159956, rho_ratio=1.03995)
@@ -96,7 +97,9 @@ def test_time_check_finds_the_error_the_predictor_misses():
     end within the 0.5 % limit, and report an estimate that does not undercut the actual error
     (against the 15360-step run extrapolated with the result itself, at order 2). When written:
     7680 steps, estimate 0.14 %, actual 0.045 % (the check is conservative by design, and at
-    this level the periodic-state tolerance moves le by ~0.05 % from run to run)."""
+    this level the periodic-state tolerance moves le by ~0.05 % from run to run); since errors
+    of le below 0.01 are judged against 0.01 (LE_ERROR_FLOOR): 3840 steps, estimate 0.31 %,
+    actual 0.29 %."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         auto = blade.solve(**W0014, n=64, grid_control=False).summary
@@ -109,10 +112,12 @@ def test_time_check_finds_the_error_the_predictor_misses():
     assert auto["time_error"] <= TIME_ERROR_LIMIT and auto["converged"]
     actual = 0.0
     for k in ("le_dissipation", "le_rms"):
-        assert abs(auto[k] / ref[k] - 1) <= TIME_ERROR_LIMIT
+        # errors of le relative to max(|le|, LE_ERROR_FLOOR), as the solver judges them (on
+        # 64 segments this blade's le_dissipation is 0.006)
+        assert abs(auto[k] - ref[k]) / max(ref[k], LE_ERROR_FLOOR) <= TIME_ERROR_LIMIT
         r = auto["steps_per_period"] / 15360
         converged = ref[k] + (ref[k] - auto[k]) * r**2 / (1 - r**2)
-        actual = max(actual, abs(auto[k] / converged - 1))
+        actual = max(actual, abs(auto[k] - converged) / max(converged, LE_ERROR_FLOOR))
     assert actual <= auto["time_error"]
 
 
@@ -241,7 +246,7 @@ def test_grid_probe_runs_on_exactly_and_refines_early(monkeypatch):
     20 waves.)"""
     import blade.solver as S
     monkeypatch.setattr(S, "GRID_PROBE_CYCLES", 10)
-    kw = dict(n=32, tol=1e-12, max_cycles=20)
+    kw = dict(n=32, tol=1e-12, max_cycles=20, steady_means=False)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         probed = blade.solve(**HDPE20, **kw).summary

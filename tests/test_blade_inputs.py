@@ -152,7 +152,7 @@ def test_divergence_when_the_nonlinear_iteration_cannot_converge():
 def test_cycle_cap_flags_not_converged_and_warns():
     with pytest.warns(RuntimeWarning, match="cycle cap"):
         r = blade.solve(36.0, 0.15, 20.6, 3.03, 0.02, 0.95, n=16, steps_per_period=30,
-                        max_cycles=3, tol=1e-12)
+                        max_cycles=3, tol=1e-12, steady_means=False)
     s = r.summary
     assert s["converged"] is False
     assert s["cycles"] == 3

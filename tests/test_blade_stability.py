@@ -139,11 +139,12 @@ def test_subharmonic_response_is_periodic(name):
 
 def test_cycle_cap_reports_averages_over_the_last_waves():
     """A run stopped by the cycle cap reports the means of the per-wave figures over its last
-    waves, not the last wave (and not an envelope, which would grow with the window)."""
+    waves, not the last wave (and not an envelope, which would grow with the window).
+    (steady_means=False: the control would run on to steady means; see the tests below.)"""
     from blade import _kernel as K
     groups = dict(Ca=36.0, B=0.15, KC=20.6, L=3.03, S=0.02, rho_ratio=0.95)
     with pytest.warns(RuntimeWarning, match="cycle cap"):
-        r = solve(**groups, n=32, max_cycles=6)
+        r = solve(**groups, n=32, max_cycles=6, steady_means=False)
     s, cm = r.summary, r.cycle_metrics
     assert not s["converged"] and s["averaged_cycles"] == 4   # 6 waves minus ramp and one
     last = cm[-4:]
@@ -161,7 +162,7 @@ def test_window_drift_compares_the_last_two_windows():
     from blade import _kernel as K
     groups = dict(Ca=36.0, B=0.15, KC=20.6, L=3.03, S=0.02, rho_ratio=0.95)
     with pytest.warns(RuntimeWarning, match="cycle cap"):
-        r = solve(**groups, n=32, max_cycles=25, tol=1e-14)
+        r = solve(**groups, n=32, max_cycles=25, tol=1e-14, steady_means=False)
     s, cm = r.summary, r.cycle_metrics
     assert s["averaged_cycles"] == 10 and len(cm) == 25
     now, before = cm[-10:], cm[-20:-10]
