@@ -67,13 +67,13 @@ FIELD = dict(Ca=(10.0, 160000.0), B=(1.0, 170.0), KC=(6.0, 1000.0), L=(0.2, 70.0
 B_ZERO_FRACTION = 1.0 / 12.0
 PARAMS = ("Ca", "B", "KC", "L", "S", "rho_ratio")
 AGREE_TOL = 0.02
-#: blade.solver.TIME_ERROR_LIMIT (not imported: --summary-only needs no solver)
-TIME_ERROR_LIMIT = 0.005
+#: the time-error limit of CSVs written before each row recorded its own (time_error_limit_a)
+LEGACY_TIME_ERROR_LIMIT = 0.005
 QUANT = ("le_dissipation", "le_rms", "tip_excursion")
 
 RUN_FIELDS = ("status", "message", "seconds", "refinements", "steps_used", "n_used", "time_error",
-              "window_drift", "substeps", "cycles", "newton", "le_dissipation", "le_rms",
-              "tip_excursion")
+              "time_error_limit", "stopped_by", "mean_error", "window_drift", "substeps",
+              "cycles", "newton", "le_dissipation", "le_rms", "tip_excursion")
 COLUMNS = (["id", "sample", *PARAMS, "in_field", "category", "agree", "rel_diff_diss",
             "rel_diff_rms", "rel_diff_tip", "point_seconds"]
            + [f"{k}_a" for k in RUN_FIELDS] + [f"{k}_b" for k in RUN_FIELDS])
@@ -134,8 +134,10 @@ def _solve_one(p, n, steps, tol, max_seconds, added_mass=None, limit_scale=1.0):
     """One solve at the settings given; ``limit_scale`` scales the solver's three control
     limits (a run twice as fine in time and space has about a quarter of their indicators:
     O(dt^2) global error, |theta_ss| ds^2), so that the 2x run of a point the controls refine
-    lands on a finer answer, not on the same grid and step as the default run. (Code before
-    the limits were solve parameters: run with --ref-limit-scale 1.)"""
+    lands on a finer answer, not on the same grid and step as the default run. The limit of
+    the steady means (the statistical error of a blade that never repeats) is no
+    discretisation error and is left as it is. (Code before the limits were solve
+    parameters: run with --ref-limit-scale 1.)"""
     import warnings
 
     from blade import solver as S
@@ -163,7 +165,11 @@ def _solve_one(p, n, steps, tol, max_seconds, added_mass=None, limit_scale=1.0):
             status = "cycle_cap"
         d.update(status=status, message=msgs[:300], refinements=s["refinements"],
                  steps_used=s["steps_per_period"], n_used=s["n"],
-                 time_error=s.get("time_error", ""), window_drift=s.get("window_drift", ""),
+                 time_error=s.get("time_error", ""),
+                 time_error_limit=limits.get("time_error_limit",
+                                             getattr(S, "TIME_ERROR_LIMIT", "")),
+                 stopped_by=s.get("stopped_by", ""), mean_error=s.get("mean_error", ""),
+                 window_drift=s.get("window_drift", ""),
                  substeps=s.get("substeps", ""),
                  cycles=s["cycles"],
                  newton=round(s["newton_iterations_mean"], 3),
@@ -365,12 +371,24 @@ def report(csv_path, png_path, settings_label):
           ", ".join(f"{int(k)}x: {int(v)}" for k, v in
                     pd.to_numeric(conv.refinements_a).value_counts().sort_index().items()))
     if "time_error_a" in conv:  # CSVs before the time-step check have no such column
-        te = pd.to_numeric(conv.time_error_a, errors="coerce").dropna()
-        if len(te):
-            print(f"time-step check (default runs whose step the control refined): {len(te)} "
-                  f"runs; estimated le error median {100 * te.median():.2g} %, max "
-                  f"{100 * te.max():.2g} %; above {100 * TIME_ERROR_LIMIT:g} %: "
-                  f"{int((te > TIME_ERROR_LIMIT).sum())}")
+        te = pd.to_numeric(conv.time_error_a, errors="coerce")
+        limit = (pd.to_numeric(conv.time_error_limit_a, errors="coerce")
+                 if "time_error_limit_a" in conv else pd.Series(LEGACY_TIME_ERROR_LIMIT,
+                                                                 index=conv.index))
+        checked = te.notna()
+        if checked.any():
+            print(f"time-step check (default runs whose step the control refined): "
+                  f"{int(checked.sum())} runs; estimated le error median "
+                  f"{100 * te[checked].median():.2g} %, max {100 * te[checked].max():.2g} %; "
+                  f"above their limit: {int((te[checked] > limit[checked]).sum())}")
+    if "stopped_by_a" in df:   # CSVs before the steady means have no such column
+        sm = df[df.stopped_by_a == "steady_means"]
+        if len(sm):
+            me = pd.to_numeric(sm.mean_error_a, errors="coerce")
+            print(f"steady means (default runs that never repeat, averaged past the cycle "
+                  f"cap): {len(sm)} ({', '.join(sm.id)}); standard error max "
+                  f"{100 * me.max():.2g} %, waves averaged "
+                  f"{', '.join(str(int(x)) for x in pd.to_numeric(sm.cycles_a))} cycles in all")
     secs = pd.to_numeric(df.seconds_a, errors="coerce")
     secb = pd.to_numeric(df.seconds_b, errors="coerce")
     print(f"time per default run: median {secs.median():.3f} s, 90 % {secs.quantile(.9):.3f} s, "

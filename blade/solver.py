@@ -725,6 +725,9 @@ def _continues(run_on, res, waves, seconds):
               "accuracy_fallback", "grid_refinements", "n_requested", "time_refinements",
               "time_error"):
         run_on.summary[k] = res.summary[k]
+    # its time axis continues that of res
+    run_on.time = run_on.time + 2 * np.pi * (res.summary["cycles"] + waves
+                                             - run_on.summary["cycles"])
     run_on.summary["cycles"] = res.summary["cycles"] + waves
     run_on.summary["seconds"] = seconds
 

@@ -92,6 +92,8 @@ def test_blade_that_never_repeats_converges_to_steady_means(f0140_runs):
     assert MEAN_MIN_CYCLES <= s["averaged_cycles"] < 600
     assert len(steady.cycle_metrics) == s["cycles"] > 150 + s["averaged_cycles"] - 1
     assert not any("cycle cap" in m for m in messages), messages
+    # the stored wave is the last one: its time axis ends after all the waves
+    assert steady.time[-1] == pytest.approx(2 * np.pi * s["cycles"], rel=1e-12)
     window = steady.cycle_metrics[-s["averaged_cycles"]:]
     f = window_figures(window)
     assert s["le_dissipation"] == pytest.approx(f["power"] / s["rigid_power"], rel=1e-12)

@@ -85,7 +85,8 @@ def test_coarse_stage_that_does_not_settle_is_dropped_and_counted():
     are reported as work."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
-        s = blade.solve(**HDPE20, n=128, tol=1e-9, max_cycles=12).summary
+        s = blade.solve(**HDPE20, n=128, tol=1e-9, max_cycles=12,
+                        steady_means=False).summary
     assert s["warm_start"] == "32x12(dropped)" and s["coarse_cycles"] == 12
     assert not s["converged"] and s["cycles"] == 12
 
@@ -105,7 +106,7 @@ def test_warm_fine_run_at_the_cycle_cap_is_kept(monkeypatch):
 
     monkeypatch.setattr(S, "_run", capped)
     with pytest.warns(RuntimeWarning, match="cycle cap"):
-        s = blade.solve(**HDPE20, n=128).summary
+        s = blade.solve(**HDPE20, n=128, steady_means=False).summary
     assert s["warm_start"].startswith("32x") and "dropped" not in s["warm_start"]
     assert s["cycles"] == 1 and not s["converged"]
     # one warm period from a settled coarse state is already close to the periodic answer
