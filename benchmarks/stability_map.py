@@ -71,7 +71,8 @@ AGREE_TOL = 0.02
 LEGACY_TIME_ERROR_LIMIT = 0.005
 QUANT = ("le_dissipation", "le_rms", "tip_excursion")
 
-RUN_FIELDS = ("status", "message", "seconds", "refinements", "steps_used", "n_used", "time_error",
+RUN_FIELDS = ("status", "message", "seconds", "refinements", "steps_used", "n_used", "grid_error",
+              "time_error",
               "time_error_limit", "stopped_by", "mean_error", "window_drift", "substeps",
               "cycles", "newton", "le_dissipation", "le_rms", "tip_excursion")
 COLUMNS = (["id", "sample", *PARAMS, "in_field", "category", "agree", "rel_diff_diss",
@@ -131,7 +132,7 @@ def points(args):
 
 # --------------------------------------------------------------------------- worker side
 def _solve_one(p, n, steps, tol, max_seconds, added_mass=None, limit_scale=1.0):
-    """One solve at the settings given; ``limit_scale`` scales the solver's three control
+    """One solve at the settings given; ``limit_scale`` scales the solver's discretisation
     limits (a run twice as fine in time and space has about a quarter of their indicators:
     O(dt^2) global error, |theta_ss| ds^2), so that the 2x run of a point the controls refine
     lands on a finer answer, not on the same grid and step as the default run. The limit of
@@ -146,6 +147,8 @@ def _solve_one(p, n, steps, tol, max_seconds, added_mass=None, limit_scale=1.0):
     limits = {} if limit_scale == 1.0 else dict(
         predictor_limit=S.PREDICTOR_LIMIT * limit_scale, grid_limit=S.GRID_LIMIT * limit_scale,
         time_error_limit=S.TIME_ERROR_LIMIT * limit_scale)
+    if limits and hasattr(S, "GRID_ERROR_LIMIT"):   # code before the grid check has none
+        limits["grid_error_limit"] = S.GRID_ERROR_LIMIT * limit_scale
     t0 = time.perf_counter()
     try:
         with warnings.catch_warnings(record=True) as w:
@@ -165,7 +168,7 @@ def _solve_one(p, n, steps, tol, max_seconds, added_mass=None, limit_scale=1.0):
             status = "cycle_cap"
         d.update(status=status, message=msgs[:300], refinements=s["refinements"],
                  steps_used=s["steps_per_period"], n_used=s["n"],
-                 time_error=s.get("time_error", ""),
+                 grid_error=s.get("grid_error", ""), time_error=s.get("time_error", ""),
                  time_error_limit=limits.get("time_error_limit",
                                              getattr(S, "TIME_ERROR_LIMIT", "")),
                  stopped_by=s.get("stopped_by", ""), mean_error=s.get("mean_error", ""),

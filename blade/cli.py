@@ -31,7 +31,8 @@ def _add_solve(sub):
     p.add_argument("--steps-per-period", type=int, default=None)
     p.add_argument("--fixed-resolution", action="store_true",
                    help="solve on exactly --n and --steps-per-period (no accuracy or grid "
-                        "control; failures still refine the step)")
+                        "control, no steady means past the cycle cap; failures still refine "
+                        "the step)")
     p.add_argument("--forcing", default=None, help="netCDF file with u(z, phase), w(z, phase) "
                                                    "(dimensional form only); default a sinusoid")
     p.add_argument("--phase-shift", type=float, default=0.0, help="rad, for --forcing")

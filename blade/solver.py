@@ -59,6 +59,18 @@ MAX_STEP_FACTOR = 64
 #: below 0.07 rad every case checked is within 1 % of a grid twice as fine.
 GRID_LIMIT = 0.1
 MAX_GRID_REFINEMENTS = 3
+#: grid check (grid halving): a periodic controlled result whose curvature_jump is below
+#: GRID_LIMIT but above GRID_CHECK_FRACTION of it is solved again from its periodic state on
+#: the grid half as fine (not below GRID_CHECK_MIN_N segments); the grid is doubled while the
+#: estimate |le(n) - le(n/2)| / 3 of the grid error (second order in ds) exceeds
+#: GRID_ERROR_LIMIT. The jump alone misses it on long blades: stability-map points w0136 (L 120,
+#: Ca 5.3e4) and f0017 (L 39, Ca 5.6e4) have jumps of 0.054 and 0.096 rad at n = 128 with
+#: le_dissipation 2.7 % and 1.8 % off, where field blades of Ca > 3e4 are 1.3 % off at 0.25
+#: rad. The laboratory blades stay below 0.016 rad (no check runs); the 50 cm seagrass blade
+#: of the scenarios has 0.024 rad and an estimate of 0.2 % (one check run, at n = 64).
+GRID_CHECK_FRACTION = 0.2
+GRID_ERROR_LIMIT = 0.005
+GRID_CHECK_MIN_N = 16
 #: time-step check (step doubling): a controlled result whose step the accuracy control had to
 #: refine is solved again from its periodic state at a half and a quarter of the steps; the step
 #: is doubled while time_error_estimate (BDF2's order 2 on the last three levels) of
@@ -80,7 +92,7 @@ GRID_PROBE_CYCLES = 30
 #: averages.mean_error_estimate (batch means) puts the standard error of le_dissipation and
 #: le_rms below MEAN_ERROR_LIMIT; first MEAN_MIN_CYCLES waves, then as many as the estimate
 #: asks for, at most MEAN_MAX_CYCLES. f0140's per-wave power scatters by 7 % and its tip
-#: excursion by 29 %: its 10-wave means at the cap were 1.5 % off its 600-wave means, which
+#: excursion by 29 %: its 10-wave means at the cap were 1.7 % off its 600-wave means, which
 #: the 2x run's agree with within 0.5 %.
 MEAN_ERROR_LIMIT = 0.005
 MEAN_MIN_CYCLES = 50
@@ -91,7 +103,8 @@ def control_limits():
     """The limits of the accuracy and grid controls, which move the answer of a controlled
     solve (cache keys and table fingerprints carry them; ``SOLVER_VERSION`` does not)."""
     return [PREDICTOR_LIMIT, GRID_LIMIT, MAX_STEP_FACTOR, TIME_ERROR_LIMIT, MAX_TIME_STEP_FACTOR,
-            LE_ERROR_FLOOR, MEAN_ERROR_LIMIT, MEAN_MAX_CYCLES]
+            LE_ERROR_FLOOR, MEAN_ERROR_LIMIT, MEAN_MAX_CYCLES, GRID_CHECK_FRACTION,
+            GRID_ERROR_LIMIT]
 #: a run that reaches the cycle cap without a periodic state reports averages over this many
 #: last waves (fewer if the run was shorter). Longer windows average out more of a wandering
 #: response but take in more of a slow transient (30 waves put a slowly settling field blade
@@ -235,7 +248,8 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
           max_seconds=None, bed_gap=0.0, accuracy_control=True, warm_start=True,
           max_refinements=MAX_REFINEMENTS, added_mass=DEFAULT_ADDED_MASS,
           grid_control=True, predictor_limit=None, grid_limit=None,
-          time_error_limit=None, steady_means=True, mean_error_limit=None) -> BladeResult:
+          grid_error_limit=None, time_error_limit=None, steady_means=True,
+          mean_error_limit=None) -> BladeResult:
     """Solve the Luhar & Nepf (2016) dynamic blade model to a periodic steady state.
 
     Parameters
@@ -317,9 +331,15 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
         coarser grid's periodic state and step) while the bend angle changes by more than
         ``GRID_LIMIT`` = 0.1 rad between neighbouring segments (``curvature_jump`` in the
         summary, ``|theta_ss| ds^2``): the thin bending layer of a very flexible blade
-        (Ca >~ 3e4). The summary reports ``n`` used, ``n_requested`` and
-        ``grid_refinements``; the returned time series is on the grid used. A refinement that
-        fails or meets the wall-time guard keeps the coarser result, with a warning.
+        (Ca >~ 3e4). Where the jump is below that limit but above a fifth of it
+        (``GRID_CHECK_FRACTION``), a periodic result is checked by grid halving: solved again
+        from its periodic state on the grid half as fine, the grid error of le estimated as
+        ``|le(n) - le(n/2)| / 3`` (second order), and the grid doubled while the estimate
+        exceeds ``grid_error_limit`` (long blades, L >~ 40, whose jump understates their grid
+        error). The summary reports ``n`` used, ``n_requested``, ``grid_refinements`` and
+        ``grid_error`` (the estimate for the grid used; None where no check ran); the returned
+        time series is on the grid used. A refinement that fails or meets the wall-time guard
+        keeps the coarser result, with a warning.
     steady_means : bool
         With ``accuracy_control``: a blade that reaches the cycle cap without a periodic state
         (a response that never repeats: the blade flips from side to side at random, as a few
@@ -337,15 +357,16 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
         limit (or a run fails or meets the wall-time guard) the means so far are returned,
         flagged ``converged = False``, with a warning. A run that becomes periodic after all
         is returned as such. No time-step check is made on such means (``time_error`` None).
-    predictor_limit, grid_limit, time_error_limit, mean_error_limit : float, optional
-        The limits of the four controls: largest predictor correction [rad], largest
-        ``curvature_jump`` [rad], estimated relative time error of le, and relative standard
-        error of the steady means; default ``PREDICTOR_LIMIT`` = 0.01, ``GRID_LIMIT`` = 0.1,
-        ``TIME_ERROR_LIMIT`` = 0.005 and ``MEAN_ERROR_LIMIT`` = 0.005. Errors of le are
+    predictor_limit, grid_limit, grid_error_limit, time_error_limit, mean_error_limit : float, optional
+        The limits of the controls: largest predictor correction [rad], largest
+        ``curvature_jump`` [rad], estimated relative grid and time errors of le, and relative
+        standard error of the steady means; default ``PREDICTOR_LIMIT`` = 0.01,
+        ``GRID_LIMIT`` = 0.1, ``GRID_ERROR_LIMIT`` = 0.005, ``TIME_ERROR_LIMIT`` = 0.005 and
+        ``MEAN_ERROR_LIMIT`` = 0.005. Errors of le are
         relative to ``max(|le|, LE_ERROR_FLOOR)`` = 0.01 (a blade that removes almost nothing
         is judged in absolute terms). Smaller values buy a finer answer at a higher cost (the
-        stability map's comparison run quarters the first three; the fourth is no
-        discretisation error).
+        stability map's comparison run quarters all but the last, which is no discretisation
+        error).
     bed_gap : float
         Height of the blade base above the bed, over blade length (default 0: the blade grows
         from the bed). The bed is a stiff penalty surface; a blade pushed over lies on it.
@@ -383,6 +404,7 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
                   max_refinements=max_refinements, added_mass=added_mass,
                   predictor_limit=_limit("predictor_limit", predictor_limit, PREDICTOR_LIMIT))
     grid_limit = _limit("grid_limit", grid_limit, GRID_LIMIT)
+    grid_error_limit = _limit("grid_error_limit", grid_error_limit, GRID_ERROR_LIMIT)
     time_error_limit = _limit("time_error_limit", time_error_limit, TIME_ERROR_LIMIT)
     mean_error_limit = _limit("mean_error_limit", mean_error_limit, MEAN_ERROR_LIMIT)
     groups = (Ca, B, KC, L, S, rho_ratio)
@@ -400,18 +422,20 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
         for w in getattr(e, "caught_warnings", ()):
             warnings.warn(w.message, w.category, stacklevel=2)
         raise
-    grid_refinements = 0
+    grid_refinements, grid_error = 0, None
     if controlled and grid_control:
-        res, caught, grid_refinements = _control_grid(res, caught, groups, probe, max_steps,
-                                                      max_seconds, warm_start, grid_limit)
+        res, caught, grid_refinements, grid_error = _control_grid(
+            res, caught, groups, probe, max_steps, max_seconds, warm_start, grid_limit,
+            grid_error_limit)
         if probing and res.summary["stopped_by"] == "cycle_cap":
             res, caught = _run_on(res, caught, groups, kwargs, max_steps, max_seconds)
             # the bend of a blade that never repeats wanders: judge the grid again at the cap
-            res, caught, more = _control_grid(res, caught, groups, kwargs, max_steps,
-                                              max_seconds, warm_start, grid_limit,
-                                              MAX_GRID_REFINEMENTS - grid_refinements)
+            res, caught, more, grid_error = _control_grid(
+                res, caught, groups, kwargs, max_steps, max_seconds, warm_start, grid_limit,
+                grid_error_limit, MAX_GRID_REFINEMENTS - grid_refinements)
             grid_refinements += more
     res.summary["grid_refinements"] = grid_refinements
+    res.summary["grid_error"] = grid_error
     res.summary["n_requested"] = int(n)
     res.summary["time_refinements"] = 0
     res.summary["time_error"] = None   # not estimated (see the docstring)
@@ -459,17 +483,36 @@ def _limit(name, value, default):
 
 
 def _control_grid(res, caught, groups, kwargs, max_steps, max_seconds, warm_start, limit,
-                  max_refinements=MAX_GRID_REFINEMENTS):
+                  error_limit, max_refinements=MAX_GRID_REFINEMENTS):
     """The grid control of :func:`solve`: solve again on grids twice as fine while the
-    ``curvature_jump`` of the result exceeds ``limit`` (``GRID_LIMIT`` by default), at most
-    ``max_refinements`` times. Returns the result kept, its warnings and the number of
-    refinements."""
+    ``curvature_jump`` of the result exceeds ``limit`` (``GRID_LIMIT`` by default), or, for a
+    periodic result whose jump exceeds ``GRID_CHECK_FRACTION`` of it, while the grid error
+    estimated from the grid half as fine exceeds ``error_limit`` (grid halving: the solver is
+    second order in ``ds``), at most ``max_refinements`` times. Returns the result kept, its
+    warnings, the number of refinements and the grid-error estimate (None if none was made)."""
     Ca, L = groups[0], groups[3]
     grid_refinements = 0
     seconds = res.summary["seconds"]
-    while res.summary["curvature_jump"] > limit and grid_refinements < max_refinements:
+    coarser = None   # the periodic result on the grid half as fine, for the estimate
+    error = None
+    while grid_refinements < max_refinements:
         if max_seconds is not None and seconds >= max_seconds:
             break
+        jump = res.summary["curvature_jump"]
+        if jump <= limit:
+            if not res.summary["converged"]:
+                break
+            if coarser is None:
+                # a grid pair of its own only where the jump says the grid may matter
+                if jump <= GRID_CHECK_FRACTION * limit:
+                    break
+                coarser, spent = _grid_check(res, groups, kwargs, max_seconds, seconds)
+                seconds += spent
+                if coarser is None:
+                    break
+            error = _relative_change(coarser, res.summary) / 3.0
+            if error <= error_limit:
+                break
         try:
             # at the step the coarser grid needed (the control then only has to check
             # it) and from its periodic state (the finer grid only settles the difference)
@@ -490,8 +533,14 @@ def _control_grid(res, caught, groups, kwargs, max_steps, max_seconds, warm_star
                 f"{fine.summary['n']}; the result on n = {res.summary['n']} is kept"))
             break
         _account_for(fine, res)
+        # a refinement at another step (the accuracy control refined it) is no grid pair
+        same_step = fine.summary["steps_per_period"] == res.summary["steps_per_period"]
+        coarser = res.summary if (res.summary["converged"] and same_step) else None
+        error = None
         res, caught = fine, fine_caught
         grid_refinements += 1
+    if error is None and coarser is not None and res.summary["converged"]:
+        error = _relative_change(coarser, res.summary) / 3.0
     res.summary["seconds"] = seconds
     if res.summary["curvature_jump"] > limit:
         caught.append(_runtime_warning(
@@ -500,7 +549,36 @@ def _control_grid(res, caught, groups, kwargs, max_steps, max_seconds, warm_star
             f"{res.summary['curvature_jump']:.3g} rad > {limit:g} rad between neighbouring "
             f"segments; Ca={Ca:g}, L={L:g}): the result may carry a grid error of several "
             "percent"))
-    return res, caught, grid_refinements
+    elif error is not None and error > error_limit:
+        caught.append(_runtime_warning(
+            f"blade solver: the grid error of le on n = {res.summary['n']} segments is "
+            f"estimated at {100 * error:.2g} % (limit {100 * error_limit:g} %; Ca={Ca:g}, "
+            f"L={L:g}); no finer grid was tried"))
+    return res, caught, grid_refinements, error
+
+
+def _grid_check(res, groups, kwargs, max_seconds, spent):
+    """The periodic result on the grid half as fine as that of ``res``, from its periodic state
+    (regridded) at the same step, and the seconds it took; None if there is none (a grid
+    coarser than GRID_CHECK_MIN_N, a failure, no periodic state in TIME_CHECK_MAX_CYCLES
+    waves, the wall-time guard)."""
+    n = res.summary["n"] // 2
+    if n < GRID_CHECK_MIN_N:
+        return None, 0.0
+    fixed = {**kwargs, "accuracy_control": False, "adapt": False, "warm_start": False}
+    try:
+        coarse, _ = _rerun(groups, fixed, max_seconds, spent, n=n,
+                           steps_per_period=res.summary["steps_per_period"],
+                           max_steps=res.summary["steps_per_period"],
+                           max_cycles=min(kwargs["max_cycles"], TIME_CHECK_MAX_CYCLES),
+                           warm_levels=regrid_angles(res.theta[-4:], n))
+    except DivergenceError:
+        return None, 0.0
+    if not coarse.summary["converged"]:
+        return None, coarse.summary["seconds"]
+    res.summary["warm_start"] = _stages(res.summary["warm_start"],
+                                        f"{n}x{coarse.summary['cycles']}(check)")
+    return coarse.summary, coarse.summary["seconds"]
 
 
 def _account_for(fine, coarse):
@@ -620,7 +698,7 @@ def _control_time(res, caught, groups, kwargs, steps_requested, max_seconds, lim
                 f"({why} at {2 * steps}); that result is kept"))
             break
         _account_for(fine, res)
-        for k in ("grid_refinements", "n_requested"):
+        for k in ("grid_refinements", "n_requested", "grid_error"):
             fine.summary[k] = res.summary[k]
         # the warnings of res (a grid it could not refine, ...) hold for fine too
         known = {str(w.message) for w in caught}
@@ -722,8 +800,8 @@ def _continues(run_on, res, waves, seconds):
     """Book ``run_on``, ``waves`` waves that continue ``res`` on its grid and step, as part of
     the same run: its stages, refinements and controls, and the cycles and time of both."""
     for k in ("warm_start", "coarse_cycles", "refinements", "accuracy_refinements",
-              "accuracy_fallback", "grid_refinements", "n_requested", "time_refinements",
-              "time_error"):
+              "accuracy_fallback", "grid_refinements", "grid_error", "n_requested",
+              "time_refinements", "time_error"):
         run_on.summary[k] = res.summary[k]
     # its time axis continues that of res
     run_on.time = run_on.time + 2 * np.pi * (res.summary["cycles"] + waves
@@ -1024,8 +1102,6 @@ def _result(out, params, forcing, n, steps, refinements, seconds, status, still_
         rms, fmax, P, Dv = f["force_rms"], f["force_max"], f["power"], f["dissipation"]
         tip_range = f["tip_range"]
 
-    ratio = _ratio
-
     # how much the figures moved from the window before (the k waves before a k-wave periodic
     # state: < tol; for a response that never repeats, whether its averages are steady)
     drift = None
@@ -1039,13 +1115,13 @@ def _result(out, params, forcing, n, steps, refinements, seconds, status, still_
         "force_mean": float(np.mean(F)),
         "rigid_force_rms": rrms,
         "rigid_force_max": rmax,
-        "le_rms": ratio(rms, rrms),
-        "le_max": ratio(fmax, rmax),
-        "le_dissipation": ratio(P, Pr),
+        "le_rms": _ratio(rms, rrms),
+        "le_max": _ratio(fmax, rmax),
+        "le_dissipation": _ratio(P, Pr),
         # the same from the drag dissipation alone (C_D|u_n|^3 + C_F|u_t|^3, always >= 0): the
         # inertia terms also exchange work with the moving blade, so the two differ where the
         # blade moves out of phase with the flow (about 1 % in the laboratory cases)
-        "le_drag_dissipation": ratio(Dv, Dr),
+        "le_drag_dissipation": _ratio(Dv, Dr),
         "dissipation": Dv,
         "rigid_dissipation": Dr,
         "power": P,

@@ -1,12 +1,14 @@
 """Accuracy-driven step control: fast motions the default step cannot resolve are detected by
 the predictor error and rerun with more steps; resolved cases are left alone."""
+import re
 import warnings
 
 import numpy as np
 import pytest
 
 import blade
-from blade.solver import GRID_LIMIT, PREDICTOR_LIMIT, TIME_ERROR_LIMIT, DivergenceError
+from blade.solver import (GRID_ERROR_LIMIT, GRID_LIMIT, PREDICTOR_LIMIT, TIME_ERROR_LIMIT,
+                          DivergenceError)
 from blade.averages import LE_ERROR_FLOOR
 
 # stability-map point f0039: Ca 3.5e4, L 0.37, laid flat and turned over every half wave
@@ -52,6 +54,53 @@ def test_resolved_case_is_left_alone():
     assert s["predictor_error"] < 0.01
     # the step was not refined, so no time-step check ran (and none is reported)
     assert s["time_refinements"] == 0 and s["time_error"] is None and "check" not in s["warm_start"]
+
+
+# stability-map point w0004: a long blade (L 96, Ca 7.6e4) whose curvature jump stays below the
+# grid limit on every grid, yet le is 2.3 % off on 128 segments
+W0004 = dict(Ca=75912.3, B=0.046942, KC=632.553, L=96.1589, S=0.280254, rho_ratio=1.00425)
+
+
+def test_grid_check_finds_the_grid_error_the_jump_misses():
+    """On 128 segments w0004's curvature jump (0.06 rad) is under GRID_LIMIT, and the jump alone
+    keeps that grid, 2 % off a 1024-segment reference. Grid halving (its 64-segment result)
+    estimates the error, and the grid is doubled until the estimate from the last two grids is
+    under 0.5 %: to 512 segments, within 0.5 % of the reference, the estimate not undercutting
+    the actual error by more than a third (when written: estimate 0.19 %, actual 0.24 %)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        jump_only = blade.solve(**W0004, grid_error_limit=1.0).summary
+        auto = blade.solve(**W0004).summary
+        ref = blade.solve(**W0004, n=1024, steps_per_period=240, accuracy_control=False).summary
+    assert jump_only["n"] == 128 and jump_only["curvature_jump"] < GRID_LIMIT
+    assert abs(jump_only["le_dissipation"] / ref["le_dissipation"] - 1) > 0.015
+    assert auto["n"] == 512 and auto["grid_refinements"] == 2
+    assert re.match(r"32x\d+,64x\d+\(check\),128x\d+,256x\d+$", auto["warm_start"])
+    assert auto["grid_error"] <= GRID_ERROR_LIMIT
+    actual = max(abs(auto[k] / ref[k] - 1) for k in ("le_dissipation", "le_rms"))
+    assert actual <= GRID_ERROR_LIMIT and auto["grid_error"] >= actual / 1.5
+
+
+def test_grid_check_that_runs_out_of_refinements_says_so():
+    """From 32 segments three doublings reach 256, where the estimate is still above the
+    limit: the result is kept, its estimate reported, with a warning."""
+    with pytest.warns(RuntimeWarning, match="grid error of le on n = 256"):
+        s = blade.solve(**W0004, n=32).summary
+    assert s["n"] == 256 and s["grid_refinements"] == 3 and s["grid_error"] > GRID_ERROR_LIMIT
+
+
+def test_grid_check_leaves_resolved_blades_alone():
+    """The 20 cm HDPE blade's jump is far under a fifth of the grid limit: no check runs. The
+    50 cm seagrass blade (jump 0.024 rad on 128 segments) is checked once, at 64 segments, and
+    kept: estimate 0.2 %, not undercut by its actual grid error against 512 segments."""
+    s = blade.solve(**HDPE20, n=128).summary
+    assert s["grid_error"] is None and "check" not in s["warm_start"]
+    seagrass = dict(Ca=6455.0, B=30.0, KC=240.0, L=2.62, S=0.03, rho_ratio=0.9)
+    auto = blade.solve(**seagrass).summary
+    ref = blade.solve(**seagrass, n=512, accuracy_control=False).summary
+    assert auto["n"] == 128 and auto["grid_refinements"] == 0 and "64x" in auto["warm_start"]
+    actual = max(abs(auto[k] / ref[k] - 1) for k in ("le_dissipation", "le_rms"))
+    assert actual <= auto["grid_error"] <= GRID_ERROR_LIMIT
 
 
 # stability-map point w0014: Ca 1.2e5, laid over with a bending layer a few segments thin
