@@ -1,10 +1,10 @@
 """Figures of a blade's response over a window of waves, and the statistical error of their means.
 
 A periodic run's figures are those of its last wave (or of its last ``k`` waves, for a response
-that repeats every ``k`` waves). A blade whose response never repeats (a field blade that
-flips from side to side at random, stability-map points f0063 and f0140) has no such state;
-its figures are the means of the per-wave figures over a window, and the window has to be long
-enough for those means to be steady. The rows are the solver's per-wave records
+that repeats every ``k`` waves). A blade whose response never repeats (a very flexible field
+blade whose motion wanders from wave to wave: stability-map points f0063 and f0140) has no
+such state; its figures are the means of the per-wave figures over a window, and the window
+has to be long enough for those means to be steady. The rows are the solver's per-wave records
 (``BladeResult.cycle_metrics``, columns ``blade._kernel.CYC_*``).
 """
 from __future__ import annotations

@@ -342,8 +342,8 @@ def solve(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=None, CF=CF_DEFAUL
         keeps the coarser result, with a warning.
     steady_means : bool
         With ``accuracy_control``: a blade that reaches the cycle cap without a periodic state
-        (a response that never repeats: the blade flips from side to side at random, as a few
-        very flexible field blades do) runs on from there, on the same grid and step, and its
+        (a response that never repeats: the motion of a few very flexible field blades wanders
+        from wave to wave) runs on from there, on the same grid and step, and its
         figures are the means of the per-wave figures over the waves past the cap (the typical
         wave; ``le_max`` and ``tip_excursion`` from the per-wave largest force and tip range),
         once their statistical error allows: first ``MEAN_MIN_CYCLES`` = 50 waves, then as
