@@ -72,9 +72,8 @@ LEGACY_TIME_ERROR_LIMIT = 0.005
 QUANT = ("le_dissipation", "le_rms", "tip_excursion")
 
 RUN_FIELDS = ("status", "message", "seconds", "refinements", "steps_used", "n_used", "grid_error",
-              "time_error",
-              "time_error_limit", "stopped_by", "mean_error", "window_drift", "substeps",
-              "cycles", "newton", "le_dissipation", "le_rms", "tip_excursion")
+              "time_error", "time_error_limit", "stopped_by", "mean_error", "window_drift",
+              "substeps", "cycles", "newton", "le_dissipation", "le_rms", "tip_excursion")
 COLUMNS = (["id", "sample", *PARAMS, "in_field", "category", "agree", "rel_diff_diss",
             "rel_diff_rms", "rel_diff_tip", "point_seconds"]
            + [f"{k}_a" for k in RUN_FIELDS] + [f"{k}_b" for k in RUN_FIELDS])
@@ -390,8 +389,16 @@ def report(csv_path, png_path, settings_label):
             me = pd.to_numeric(sm.mean_error_a, errors="coerce")
             print(f"steady means (default runs that never repeat, averaged past the cycle "
                   f"cap): {len(sm)} ({', '.join(sm.id)}); standard error max "
-                  f"{100 * me.max():.2g} %, waves averaged "
-                  f"{', '.join(str(int(x)) for x in pd.to_numeric(sm.cycles_a))} cycles in all")
+                  f"{100 * me.max():.2g} %; cycles in all (the cap's included) "
+                  f"{int(pd.to_numeric(sm.cycles_a).min())}-"
+                  f"{int(pd.to_numeric(sm.cycles_a).max())}")
+    if "grid_error_a" in df:   # CSVs before the grid check have no such column
+        ge = pd.to_numeric(df.grid_error_a, errors="coerce")
+        if ge.notna().any():
+            print(f"grid check (default runs): {int(ge.notna().sum())} runs, "
+                  f"{int((ge.notna() & df.in_field).sum())} inside the field; largest estimate "
+                  f"inside the field {100 * ge[df.in_field].max():.2g} %, outside "
+                  f"{100 * ge[~df.in_field].max():.2g} %")
     secs = pd.to_numeric(df.seconds_a, errors="coerce")
     secb = pd.to_numeric(df.seconds_b, errors="coerce")
     print(f"time per default run: median {secs.median():.3f} s, 90 % {secs.quantile(.9):.3f} s, "

@@ -553,7 +553,7 @@ def _control_grid(res, caught, groups, kwargs, max_steps, max_seconds, warm_star
         caught.append(_runtime_warning(
             f"blade solver: the grid error of le on n = {res.summary['n']} segments is "
             f"estimated at {100 * error:.2g} % (limit {100 * error_limit:g} %; Ca={Ca:g}, "
-            f"L={L:g}); no finer grid was tried"))
+            f"L={L:g}) after {grid_refinements} refinement(s); that result is kept"))
     return res, caught, grid_refinements, error
 
 
