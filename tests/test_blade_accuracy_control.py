@@ -57,13 +57,13 @@ def test_resolved_case_is_left_alone():
 
 
 # stability-map point w0004: a long blade (L 96, Ca 7.6e4) whose curvature jump stays below the
-# grid limit on every grid, yet le is 2.3 % off on 128 segments
+# grid limit on every grid, yet le is 3 % off on 128 segments
 W0004 = dict(Ca=75912.3, B=0.046942, KC=632.553, L=96.1589, S=0.280254, rho_ratio=1.00425)
 
 
 def test_grid_check_finds_the_grid_error_the_jump_misses():
     """On 128 segments w0004's curvature jump (0.06 rad) is under GRID_LIMIT, and the jump alone
-    keeps that grid, 2 % off a 1024-segment reference. Grid halving (its 64-segment result)
+    keeps that grid, 3 % off a 1024-segment reference. Grid halving (its 64-segment result)
     estimates the error, and the grid is doubled until the estimate from the last two grids is
     under 0.5 %: to 512 segments, within 0.5 % of the reference, the estimate not undercutting
     the actual error by more than a third (when written: estimate 0.19 %, actual 0.24 %)."""
@@ -73,7 +73,7 @@ def test_grid_check_finds_the_grid_error_the_jump_misses():
         auto = blade.solve(**W0004).summary
         ref = blade.solve(**W0004, n=1024, steps_per_period=240, accuracy_control=False).summary
     assert jump_only["n"] == 128 and jump_only["curvature_jump"] < GRID_LIMIT
-    assert abs(jump_only["le_dissipation"] / ref["le_dissipation"] - 1) > 0.015
+    assert abs(jump_only["le_dissipation"] / ref["le_dissipation"] - 1) > 0.025
     assert auto["n"] == 512 and auto["grid_refinements"] == 2
     assert re.match(r"32x\d+,64x\d+\(check\),128x\d+,256x\d+$", auto["warm_start"])
     assert auto["grid_error"] <= GRID_ERROR_LIMIT
