@@ -202,21 +202,8 @@ def test_time_error_estimate_guards_against_a_sign_change():
     assert time_error_estimate(lv) > TIME_ERROR_LIMIT > time_error_estimate(lv[1:])
 
 
-def _fail_runs_where(monkeypatch, fails):
-    """Make every run of the solver's controls whose settings satisfy ``fails`` (a predicate
-    on the keyword arguments of ``_solve_on_grid``) raise a stand-in DivergenceError."""
-    import blade.solver as S
-    real = S._solve_on_grid
-
-    def stand_in(*a, **k):
-        if fails(k):
-            raise DivergenceError("stand-in failure", time=0.0, cycle=1, params={})
-        return real(*a, **k)
-    monkeypatch.setattr(S, "_solve_on_grid", stand_in)
-
-
-def test_failed_time_refinement_keeps_the_result_and_says_so(monkeypatch):
-    _fail_runs_where(monkeypatch, lambda k: k["steps_per_period"] > 1920)
+def test_failed_time_refinement_keeps_the_result_and_says_so(fail_runs_where):
+    fail_runs_where(lambda k: k["steps_per_period"] > 1920)
     with pytest.warns(RuntimeWarning) as rec:
         s = blade.solve(**W0014, n=64, grid_control=False).summary
     msgs = [str(w.message) for w in rec]
@@ -241,8 +228,8 @@ def test_step_levels_are_exact_for_a_cubic_in_time():
         step_levels(th, 3)
 
 
-def test_failed_grid_refinement_keeps_the_coarser_result_and_says_so(monkeypatch):
-    _fail_runs_where(monkeypatch, lambda k: k["n"] > 128)
+def test_failed_grid_refinement_keeps_the_coarser_result_and_says_so(fail_runs_where):
+    fail_runs_where(lambda k: k["n"] > 128)
     with pytest.warns(RuntimeWarning) as rec:
         s = blade.solve(**W0014).summary
     msgs = [str(w.message) for w in rec]

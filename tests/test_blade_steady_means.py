@@ -130,3 +130,28 @@ def test_steady_means_can_be_turned_off():
         r = blade.solve(**F0140, steady_means=False)
     assert not r.summary["converged"] and r.summary["averaged_cycles"] == 10
     assert r.summary["cycles"] == 150 and r.summary["mean_error"] is None
+
+
+def test_failed_run_on_keeps_the_cap_means_and_says_so(fail_runs_where):
+    """The first run past the cap fails: the result is the cycle cap's, its 10-wave means,
+    flagged, with a warning that says why."""
+    fail_runs_where(lambda k: k["max_cycles"] == MEAN_MIN_CYCLES)
+    with pytest.warns(RuntimeWarning) as caught:
+        s = blade.solve(**F0140).summary
+    messages = [str(w.message) for w in caught]
+    assert any(m.startswith("blade solver hit the cycle cap") for m in messages)
+    assert any("no steady means past the cycle cap (a failure" in m for m in messages)
+    assert not s["converged"] and s["stopped_by"] == "cycle_cap"
+    assert s["averaged_cycles"] == 10 and s["cycles"] == 150 and s["mean_error"] is None
+
+
+def test_run_on_that_fails_later_keeps_the_means_so_far(fail_runs_where):
+    """A later run past the cap fails: the means of the waves run so far are reported,
+    flagged, with their estimate and a warning."""
+    fail_runs_where(lambda k: k.get("warm_levels") is not None
+                    and k["max_cycles"] not in (MEAN_MIN_CYCLES, 150))
+    with pytest.warns(RuntimeWarning, match="stopped by a failure"):
+        s = blade.solve(**F0140).summary
+    assert not s["converged"] and s["stopped_by"] == "cycle_cap"
+    assert s["averaged_cycles"] == MEAN_MIN_CYCLES and s["cycles"] == 150 + MEAN_MIN_CYCLES
+    assert math.isfinite(s["mean_error"]) and s["mean_error"] > MEAN_ERROR_LIMIT
