@@ -68,8 +68,8 @@ def mean_error_estimate(rows, rigid_power, rigid_force_rms, batches=MEAN_BATCHES
               {\sqrt{n_b}},
 
     valid where a batch is longer than the response's memory. As a guard against a slow drift
-    (which batch means longer than the drift would not see) it is at least half the change of
-    the mean from the first half of the batches to the second. ``le_rms`` is the square root of
+    (a trend across the window, which the scatter of the batch means understates) it is at
+    least half the change of the mean from the first half of the batches to the second. ``le_rms`` is the square root of
     the mean square force, so its relative error is half that of the mean square. Each error
     is relative to ``max(|le|, LE_ERROR_FLOOR)`` (in the rigid blade's units).
 
@@ -93,6 +93,9 @@ def mean_error_estimate(rows, rigid_power, rigid_force_rms, batches=MEAN_BATCHES
     Flyvbjerg, H. & Petersen, H. G. (1989) Error estimates on averages of correlated data.
     J. Chem. Phys. 91, 461-466.
     """
+    if int(batches) != batches or batches < 4:
+        raise ValueError(f"batches = {batches!r}: need a whole number >= 4")
+    batches = int(batches)
     rows = np.asarray(rows, dtype=float)
     m = 2 * (len(rows) // (2 * batches))
     if m == 0:
