@@ -510,7 +510,7 @@ def _control_grid(res, caught, groups, kwargs, max_steps, max_seconds, warm_star
                 seconds += spent
                 if coarser is None:
                     break
-            error = _relative_change(coarser, res.summary) / 3.0
+            error = _pair_error(coarser, res.summary)
             if error <= error_limit:
                 break
         try:
@@ -540,7 +540,7 @@ def _control_grid(res, caught, groups, kwargs, max_steps, max_seconds, warm_star
         res, caught = fine, fine_caught
         grid_refinements += 1
     if error is None and coarser is not None and res.summary["converged"]:
-        error = _relative_change(coarser, res.summary) / 3.0
+        error = _pair_error(coarser, res.summary)
     res.summary["seconds"] = seconds
     if res.summary["curvature_jump"] > limit:
         caught.append(_runtime_warning(
@@ -565,7 +565,7 @@ def _grid_check(res, groups, kwargs, max_seconds, spent):
     n = res.summary["n"] // 2
     if n < GRID_CHECK_MIN_N:
         return None, 0.0
-    fixed = {**kwargs, "accuracy_control": False, "adapt": False, "warm_start": False}
+    fixed = _as_given(kwargs)
     try:
         coarse, _ = _rerun(groups, fixed, max_seconds, spent, n=n,
                            steps_per_period=res.summary["steps_per_period"],
@@ -600,6 +600,18 @@ def _stage(s, final):
     steps = s["steps_per_period"]
     return f"{s['n']}x{s['cycles']}" + ("" if steps == final.summary["steps_per_period"]
                                          else f"@{steps}")
+
+
+def _as_given(kwargs):
+    """The settings of a control's extra run: exactly the grid and step it is given (no
+    accuracy control, no refinement after a failure, no coarse-grid start)."""
+    return {**kwargs, "accuracy_control": False, "adapt": False, "warm_start": False}
+
+
+def _pair_error(coarse, fine):
+    """The error of ``fine`` estimated from a ``coarse`` result at half its resolution, for a
+    second-order method: ``|change| / (2^2 - 1)``, the larger over le_dissipation and le_rms."""
+    return _relative_change(coarse, fine) / 3.0
 
 
 def _relative_change(a, b):
@@ -637,7 +649,7 @@ def time_error_estimate(levels):
     """
     if len(levels) < 2:
         return float("inf")
-    error = _relative_change(levels[-2], levels[-1]) / 3.0
+    error = _pair_error(levels[-2], levels[-1])
     if len(levels) >= 3:
         error = max(error, _relative_change(levels[-3], levels[-2]) / 12.0)
     return error
@@ -652,7 +664,7 @@ def _control_time(res, caught, groups, kwargs, steps_requested, max_seconds, lim
     seconds = res.summary["seconds"]
     n = res.summary["n"]
     cap = MAX_TIME_STEP_FACTOR * steps_requested
-    fixed = {**kwargs, "accuracy_control": False, "adapt": False, "warm_start": False}
+    fixed = _as_given(kwargs)
 
     def run(steps, levels, max_cycles):
         if max_seconds is not None and seconds >= max_seconds:
@@ -730,11 +742,11 @@ def _control_mean(res, caught, groups, kwargs, max_seconds, limit):
     Ca, L = groups[0], groups[3]
     s = res.summary
     seconds = s["seconds"]
-    fixed = {**kwargs, "accuracy_control": False, "adapt": False, "warm_start": False}
+    fixed = _as_given(kwargs)
     rows, last, why = [], res, None
+    have = 0   # waves run past the cap
     error = math.inf
-    while sum(map(len, rows)) < MEAN_MAX_CYCLES:
-        have = sum(map(len, rows))
+    while have < MEAN_MAX_CYCLES:
         # the standard error falls like 1/sqrt(waves): ask for the waves the estimate needs
         want = MEAN_MIN_CYCLES if not have else \
             math.ceil(have * min(4.0, max(1.25, 1.2 * (error / limit) ** 2)))
@@ -755,6 +767,7 @@ def _control_mean(res, caught, groups, kwargs, max_seconds, limit):
             _continues(more, res, have + more.summary["cycles"], seconds)
             return more, [w for w in caught if not _is_cap_warning(w)]
         rows.append(more.cycle_metrics)
+        have += len(more.cycle_metrics)
         last = more
         if more.summary["stopped_by"] == "wall_time":
             why = "the wall-time guard"
