@@ -7,6 +7,8 @@ solve(...)                      run one blade to a periodic state -> BladeResult
 solve_dimensional(...)          the same from blade and wave properties in SI units
 effective_length(Ca, B, L, KC)  l_e/l from the shipped table (vectorised; scaling laws outside it)
 dimensionless_groups(...)       (Ca, B, KC, L, S, rho_ratio) from dimensional inputs
+solve_small_deflection(...)     the same blade from the small-deflection theory (frequency domain;
+                                blade.linear: an independent check for stiff blades)
 forcing                          flow fields: sinusoid, harmonics, linear_wave, measured_field
 """
 from . import coefficients, forcing, model
@@ -22,8 +24,10 @@ def __getattr__(name):
     if name in ("solve", "solve_dimensional", "BladeResult", "SolverError", "DivergenceError",
                 "SlenderBladeWarning"):
         return getattr(importlib.import_module(".solver", __name__), name)
+    if name in ("solve_small_deflection", "natural_frequency_ratio"):
+        return getattr(importlib.import_module(".linear", __name__), name)
     if name in ("effective_length", "effective_length_dimensional"):
         return getattr(importlib.import_module(".table", __name__), name)
-    if name in ("table", "solver", "plots", "cli"):
+    if name in ("table", "solver", "linear", "plots", "cli"):
         return importlib.import_module("." + name, __name__)
     raise AttributeError(f"module 'blade' has no attribute {name!r}")
