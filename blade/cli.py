@@ -33,6 +33,9 @@ def _add_solve(sub):
                    help="solve on exactly --n and --steps-per-period (no accuracy or grid "
                         "control, no steady means past the cycle cap; failures still refine "
                         "the step)")
+    p.add_argument("--small-deflection", action="store_true",
+                   help="solve with the small-deflection theory instead (blade.linear: frequency "
+                        "domain, equivalent-linear drag; uniform sinusoid only, for stiff blades)")
     p.add_argument("--forcing", default=None, help="netCDF file with u(z, phase), w(z, phase) "
                                                    "(dimensional form only); default a sinusoid")
     p.add_argument("--phase-shift", type=float, default=0.0, help="rad, for --forcing")
@@ -45,6 +48,9 @@ def _add_solve(sub):
 def _cmd_solve(a):
     from . import solver, forcing
     from ._io import write_netcdf
+    if a.small_deflection and a.plot:
+        raise SystemExit("blade solve: --plot draws time-domain postures; the small-deflection "
+                         "result has none (use -o for its deflection amplitude and phase)")
     kw = {"CD": a.CD, "CM": a.CM, "CF": a.CF, "added_mass": a.added_mass}
     if a.fixed_resolution:
         kw["accuracy_control"] = False
@@ -64,16 +70,27 @@ def _cmd_solve(a):
             section = float(section)
         except ValueError:
             pass
-        f = None
-        if a.forcing:
-            f = forcing.measured_field(a.forcing, a.length, phase_shift=a.phase_shift)
-        res = solver.solve_dimensional(*dims, section=section, forcing=f, **kw)
+        if a.small_deflection:
+            if a.forcing:
+                raise SystemExit("blade solve: --small-deflection takes the uniform sinusoid "
+                                 "only; drop --forcing")
+            from .model import dimensionless_groups
+            g = dimensionless_groups(*dims, section=section)
+            res = _small_deflection(a, g.Ca, g.B, g.KC, g.L, g.S, g.rho_ratio)
+        else:
+            f = None
+            if a.forcing:
+                f = forcing.measured_field(a.forcing, a.length, phase_shift=a.phase_shift)
+            res = solver.solve_dimensional(*dims, section=section, forcing=f, **kw)
     else:
         missing = [n for n, v in (("--Ca", a.Ca), ("--B", a.B), ("--KC", a.KC), ("--L", a.L))
                    if v is None]
         if missing:
             raise SystemExit(f"blade solve: give {', '.join(missing)} (or the dimensional form)")
-        res = solver.solve(a.Ca, a.B, a.KC, a.L, a.S, a.rho_ratio, **kw)
+        if a.small_deflection:
+            res = _small_deflection(a, a.Ca, a.B, a.KC, a.L, a.S, a.rho_ratio)
+        else:
+            res = solver.solve(a.Ca, a.B, a.KC, a.L, a.S, a.rho_ratio, **kw)
     if a.output:
         write_netcdf(res.to_dataset(), a.output)
     if a.plot:
@@ -84,6 +101,14 @@ def _cmd_solve(a):
         for k, v in res.summary.items():
             print(f"{k:>24}: {v:.6g}" if isinstance(v, float) else f"{k:>24}: {v}")
     return 0
+
+
+def _small_deflection(a, Ca, B, KC, L, S, rho_ratio):
+    from .linear import solve_small_deflection
+    kw = {"CD": a.CD, "CM": a.CM}
+    if a.n:
+        kw["n"] = a.n
+    return solve_small_deflection(Ca, B, KC, L, S, rho_ratio, **kw)
 
 
 def _add_table(sub):

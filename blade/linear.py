@@ -34,7 +34,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from .coefficients import resolve_coefficients
+from .coefficients import added_mass_coefficient_keulegan_carpenter, resolve_coefficients
 from .model import check_groups
 
 #: Fourier fundamental of |cos t| cos t: the equivalent linear drag coefficient of a sinusoid
@@ -133,12 +133,13 @@ def first_mode_stiffness(B, n=DEFAULT_NODES):
     return float(np.linalg.eigvals(K.toarray()).real.min())
 
 
-def natural_frequency_ratio(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CM=None, n=DEFAULT_NODES):
+def natural_frequency_ratio(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CM=None, n=200):
     r"""First natural frequency of the blade in still water over the wave frequency, ``f_n / f``.
 
     ``(f_n/f)^2 = lambda_1(B) / (m_I + c_AM L)``: the first-mode stiffness
     (:func:`first_mode_stiffness`) over the blade's mass plus its added mass, both
-    in the units of Eq. governdim. With ``B = 0`` this is the paper's Eq. natfreq
+    in the units of Eq. governdim (both are uniform along the blade, so the ratio is exact for
+    the first mode). With ``B = 0`` this is the paper's Eq. natfreq
     (``f_n = 0.56 l^-2 sqrt(EI/m)``, :func:`blade.model.natural_frequency`) over ``f``.
     ``f_n/f > 1``: the blade is driven below resonance and, where inertia forces dominate the
     drag (low KC), moves against the water: ``l_e/l > 1``. Returns 0 for a heavy blade that
@@ -146,17 +147,34 @@ def natural_frequency_ratio(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CM=None, n=D
 
     Parameters
     ----------
-    Ca, B, KC, L, S, rho_ratio : float
-        The dimensionless groups of :func:`blade.solve`.
+    Ca, B, KC, L, S, rho_ratio : float or array_like
+        The dimensionless groups of :func:`blade.solve`; arrays broadcast (one eigenvalue
+        problem per distinct ``B``).
     CM : float, callable or None
         Added-mass coefficient (default: the KC law of :mod:`blade.coefficients`).
+    n : int
+        Nodes of the eigenvalue problem (relative error of ``lambda_1`` ~ 1e-4 at 200).
     """
-    Ca, B, KC, L, S, rho_ratio = check_groups(Ca, B, KC, L, S, rho_ratio)
-    _, cm, _ = resolve_coefficients(KC, CM=CM)
-    cFK = 2.0 * np.pi * Ca * S / KC
-    mass = cFK * rho_ratio * L + 0.5 * np.pi**2 * cm * Ca / KC * L
-    lam = first_mode_stiffness(B, n)
-    return float(np.sqrt(lam / mass)) if lam > 0 else 0.0
+    arrays = np.broadcast_arrays(*(np.asarray(v, dtype=float)
+                                   for v in (Ca, B, KC, L, S, rho_ratio)))
+    for name, v in zip(("Ca", "B", "KC", "L", "S", "rho_ratio"), arrays):
+        if not np.all(np.isfinite(v)) or (name != "B" and not np.all(v > 0)):
+            bad = v[~np.isfinite(v) | ((v <= 0) if name != "B" else False)].flat[0]
+            raise ValueError(f"{name} = {float(bad)!r}: must be finite" + ("" if name == "B" else
+                                                                     " and > 0"))
+    Ca, B, KC, L, S, rho_ratio = arrays
+    if CM is None:
+        cm = added_mass_coefficient_keulegan_carpenter(KC)
+    elif callable(CM):
+        cm = np.asarray(CM(KC), dtype=float)
+    else:
+        cm = np.full(KC.shape, float(CM))
+    mass = 2.0 * np.pi * Ca * S / KC * rho_ratio * L + 0.5 * np.pi**2 * cm * Ca / KC * L
+    lam = np.empty(B.shape)
+    for b in np.unique(B):
+        lam[B == b] = first_mode_stiffness(float(b), n)
+    out = np.sqrt(np.maximum(lam, 0.0) / mass)
+    return float(out) if out.ndim == 0 else out
 
 
 def _newton(K, cD, cAM, cFK, mI, L, tol, max_iterations, where):
@@ -245,8 +263,7 @@ def solve_small_deflection(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=N
         "le_rms": float(abs(Fx) / abs(Fr)),
         "tip_excursion": float(L * abs(Xf[-1])),
         "max_slope": float(slope.max()),
-        "natural_frequency_ratio": natural_frequency_ratio(Ca, B, KC, L, S, rho_ratio, CM=cm,
-                                                           n=min(int(n), 200)),
+        "natural_frequency_ratio": natural_frequency_ratio(Ca, B, KC, L, S, rho_ratio, CM=cm),
         "iterations": it,
     }
     if summary["max_slope"] > SLOPE_LIMIT:

@@ -44,7 +44,7 @@ def test_natural_frequency_ratio_is_the_papers_natfreq_for_B0():
     period, I = 2.0, 0.02 * 0.4e-3 ** 3 / 6.0
     g = blade.dimensionless_groups(**dims, period=period, velocity=0.1, second_moment=I)
     fn = blade.natural_frequency(**dims, CM=1.0, second_moment=I)
-    ratio = natural_frequency_ratio(g.Ca, 0.0, g.KC, g.L, g.S, g.rho_ratio, CM=1.0)
+    ratio = natural_frequency_ratio(g.Ca, 0.0, g.KC, g.L, g.S, g.rho_ratio, CM=1.0, n=400)
     assert ratio == pytest.approx(fn * period, rel=2e-5)
 
 
@@ -118,3 +118,56 @@ def test_dataset_at_the_edge():
     assert ds.sizes["s"] == 101 and ds.deflection_amplitude[0] == 0.0
     assert ds.attrs["le_dissipation"] == r.summary["le_dissipation"]
     assert float(ds.deflection_amplitude[-1]) * 100.0 == pytest.approx(r.summary["tip_excursion"])
+
+
+def test_cli_small_deflection(capsys):
+    """`blade solve --small-deflection` prints the theory's summary, in both forms: the
+    dimensional one is the same blade as its groups."""
+    import json
+
+    from blade.cli import main
+    args = ["solve", "--Ca", "0.316", "--B", "147", "--KC", "3", "--L", "100", "--S", "0.03",
+            "--rho-ratio", "0.9", "--small-deflection", "--json"]
+    assert main(args) == 0
+    out = json.loads(capsys.readouterr().out)
+    ref = solve_small_deflection(0.316, 147.0, 3.0, 100.0, **TABLE).summary
+    assert out["le_dissipation"] == pytest.approx(ref["le_dissipation"], rel=1e-12)
+    dims = dict(length=0.05, width=0.02, thickness=0.4e-3, youngs_modulus=0.93e9, density=950.0,
+                period=2.0, velocity=0.1)   # the paper's 5 cm HDPE blade: stiff (Ca 0.25)
+    g = blade.dimensionless_groups(**dims)
+    argv = ["solve", "--small-deflection", "--json"]
+    for k, v in dims.items():
+        argv += ["--" + k.replace("_", "-"), str(v)]
+    assert main(argv) == 0
+    out = json.loads(capsys.readouterr().out)
+    ref = solve_small_deflection(g.Ca, g.B, g.KC, g.L, g.S, g.rho_ratio).summary
+    assert out["tip_excursion"] == pytest.approx(ref["tip_excursion"], rel=1e-12)
+    with pytest.raises(SystemExit, match="--plot"):
+        main(args + ["--plot", "x.png"])
+
+
+def test_stiff_laboratory_cases_against_the_theory():
+    """The paper's laboratory blades that bend by less than 0.3 rad in the theory (14 of 64: the
+    5 cm HDPE blades and the gentlest runs of the longer HDPE blades). Measured: within 3.5 % in
+    le_rms and 2.7 % in le_dissipation of the time-domain solver (docs/validation.md)."""
+    from blade.validation_cases import derive_groups, load_luhar2016_cases
+    df = derive_groups(load_luhar2016_cases())
+    checked = 0
+    for _, r in df.iterrows():
+        g = dict(Ca=r.Ca, B=r.B, KC=r.KC, L=r.L, S=r.S, rho_ratio=r.rho_ratio)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            lin = solve_small_deflection(**g, n=200).summary
+        if lin["max_slope"] > 0.3:
+            continue
+        ref = _solve_groups(g)
+        assert lin["le_rms"] == pytest.approx(ref["le_rms"], rel=0.04), r.case_id
+        assert lin["le_dissipation"] == pytest.approx(ref["le_dissipation"], rel=0.03), r.case_id
+        checked += 1
+    assert checked >= 12
+
+
+def _solve_groups(g):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return blade.solve(**g).summary

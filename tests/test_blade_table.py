@@ -72,6 +72,20 @@ def test_default_table_is_physical_and_complete():
     # blade moves against the water (docs/tables.md); le_dissipation is below 1.2 for KC >= 12
     assert float(ds.le_rms.where(ds.KC > 5).max()) <= 1.25
     assert float(ds.le_dissipation.where((ds.KC >= 12) & (ds.status == 0)).max()) <= 1.2
+    # the bound where l_e/l may exceed 1 is physical, not a number: only a blade driven below
+    # its first natural frequency can (docs/tables.md, blade.linear). Above resonance every
+    # value, solved or filled, stays below 0.95 (measured 0.88); every value above 1.2 is at
+    # f_n/f > 1.1 (measured 1.16) and KC < 10
+    from blade.linear import natural_frequency_ratio
+    fnf = natural_frequency_ratio(ds.Ca.values[:, None, None, None], ds.B.values[None, :, None, None],
+                                  ds.KC.values[None, None, None, :], ds.L.values[None, None, :, None],
+                                  float(ds.attrs["S"]), float(ds.attrs["rho_ratio"]), n=100)
+    KC = np.broadcast_to(ds.KC.values[None, None, None, :], fnf.shape)
+    for v in ("le_rms", "le_max", "le_dissipation"):
+        a = ds[v].transpose("Ca", "B", "L", "KC").values
+        assert a[fnf < 1.0].max() < 0.95, v
+        above = a > 1.2
+        assert fnf[above].min() > 1.1 and KC[above].max() < 10, v
     # drag-dominated (KC >= 12): l_e/l falls with Ca; rises of more than 10 % between solved
     # neighbours are rare jumps between periodic states (0.12 %, docs/tables.md)
     a = ds.le_dissipation.where((ds.status == 0) & (ds.KC >= 12)).values
