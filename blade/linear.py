@@ -43,6 +43,8 @@ LORENTZ = 8.0 / (3.0 * np.pi)
 DEFAULT_NODES = 400
 #: largest slope amplitude [rad] for which the result is called small-deflection
 SLOPE_LIMIT = 0.3
+#: B at which a heavy blade buckles under its own weight, q l^3/(EI) = 7.837 (Greenhill 1881)
+SELF_WEIGHT_BUCKLING_B = -7.837
 
 
 @dataclass
@@ -118,7 +120,7 @@ def first_mode_stiffness(B, n=DEFAULT_NODES):
 
     The dimensionless bending-plus-buoyancy stiffness of the first mode: ``1.8751^4 = 12.362``
     for ``B = 0`` (Blevins 1984), rising with the buoyancy tension (``B > 0``) and falling to 0
-    where a heavy blade (``B < 0``) buckles under its own weight (``B = -7.84``; Greenhill).
+    where a heavy blade (``B < 0``) buckles under its own weight (``SELF_WEIGHT_BUCKLING_B``).
 
     Parameters
     ----------
@@ -158,10 +160,11 @@ def natural_frequency_ratio(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CM=None, n=2
     arrays = np.broadcast_arrays(*(np.asarray(v, dtype=float)
                                    for v in (Ca, B, KC, L, S, rho_ratio)))
     for name, v in zip(("Ca", "B", "KC", "L", "S", "rho_ratio"), arrays):
-        if not np.all(np.isfinite(v)) or (name != "B" and not np.all(v > 0)):
-            bad = v[~np.isfinite(v) | ((v <= 0) if name != "B" else False)].flat[0]
-            raise ValueError(f"{name} = {float(bad)!r}: must be finite" + ("" if name == "B" else
-                                                                     " and > 0"))
+        positive = name != "B"
+        bad = ~np.isfinite(v) | ((v <= 0) if positive else False)
+        if np.any(bad):
+            raise ValueError(f"{name} = {float(v[bad].flat[0])!r}: must be finite"
+                             + (" and > 0" if positive else ""))
     Ca, B, KC, L, S, rho_ratio = arrays
     if CM is None:
         cm = added_mass_coefficient_keulegan_carpenter(KC)
@@ -239,6 +242,11 @@ def solve_small_deflection(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=N
     """
     Ca, B, KC, L, S, rho_ratio = check_groups(Ca, B, KC, L, S, rho_ratio)
     cd, cm, _ = resolve_coefficients(KC, CD=CD, CM=CM)
+    fn_ratio = natural_frequency_ratio(Ca, B, KC, L, S, rho_ratio, CM=cm)
+    if fn_ratio == 0.0:
+        raise ValueError(f"B = {B!r}: a blade this heavy buckles under its own weight "
+                         f"(B < {SELF_WEIGHT_BUCKLING_B}), so it has no upright state to deflect "
+                         "from; the small-deflection theory does not apply, use blade.solve")
     cD = 0.5 * cd * Ca
     cAM = 0.5 * np.pi**2 * cm * Ca / KC
     cFK = 2.0 * np.pi * Ca * S / KC
@@ -263,7 +271,7 @@ def solve_small_deflection(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=N
         "le_rms": float(abs(Fx) / abs(Fr)),
         "tip_excursion": float(L * abs(Xf[-1])),
         "max_slope": float(slope.max()),
-        "natural_frequency_ratio": natural_frequency_ratio(Ca, B, KC, L, S, rho_ratio, CM=cm),
+        "natural_frequency_ratio": fn_ratio,
         "iterations": it,
     }
     if summary["max_slope"] > SLOPE_LIMIT:
@@ -274,5 +282,5 @@ def solve_small_deflection(Ca, B, KC, L, S=0.02, rho_ratio=1.0, *, CD=None, CM=N
     return SmallDeflectionResult(params=params, summary=summary, s=s, X=Xf)
 
 
-__all__ = ["solve_small_deflection", "natural_frequency_ratio",
-           "first_mode_stiffness", "SmallDeflectionResult", "LORENTZ"]
+__all__ = ["solve_small_deflection", "natural_frequency_ratio", "first_mode_stiffness",
+           "SmallDeflectionResult", "LORENTZ", "SLOPE_LIMIT", "SELF_WEIGHT_BUCKLING_B"]

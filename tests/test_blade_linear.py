@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 import blade
-from blade.linear import (LORENTZ, first_mode_stiffness, natural_frequency_ratio,
-                          solve_small_deflection)
+from blade.linear import (LORENTZ, SELF_WEIGHT_BUCKLING_B, first_mode_stiffness,
+                          natural_frequency_ratio, solve_small_deflection)
 
 CLAMPED_FREE = 1.875104068711961 ** 4   # first eigenvalue of X'''' = lambda X, clamped-free
 TABLE = dict(S=0.03, rho_ratio=0.9)     # the shipped table's fixed inputs
@@ -34,7 +34,7 @@ def test_first_mode_stiffness_limits():
     assert errs[0] / errs[1] == pytest.approx(4.0, rel=0.05)   # second order
     slope = (first_mode_stiffness(0.01) / first_mode_stiffness(0.0) - 1) / 0.01
     assert slope == pytest.approx(0.1271, rel=5e-3)
-    assert abs(first_mode_stiffness(-7.837)) < 1e-3 * CLAMPED_FREE
+    assert abs(first_mode_stiffness(SELF_WEIGHT_BUCKLING_B)) < 1e-3 * CLAMPED_FREE
 
 
 def test_natural_frequency_ratio_is_the_papers_natfreq_for_B0():
@@ -93,6 +93,11 @@ def test_largest_table_values_are_the_models_physics():
 def test_bad_input_and_large_slopes_are_reported():
     with pytest.raises(ValueError, match="Ca"):
         solve_small_deflection(-1.0, 1.0, 10.0, 5.0)
+    with pytest.raises(ValueError, match="KC = -3.0: must be finite and > 0"):
+        natural_frequency_ratio(1.0, [1.0, 2.0], [3.0, -3.0], 1.0)
+    with pytest.raises(ValueError, match="buckles under its own weight"):
+        solve_small_deflection(0.1, -8.0, 10.0, 5.0)
+    assert solve_small_deflection(0.01, -7.0, 10.0, 5.0).summary["natural_frequency_ratio"] > 0
     with pytest.warns(RuntimeWarning, match="slopes up to"):
         s = solve_small_deflection(3.0, 0.1, 8.0, 2.0, **TABLE).summary
     assert s["max_slope"] > 1.0 and math.isfinite(s["le_dissipation"])
