@@ -790,10 +790,7 @@ def _control_mean(res, caught, groups, kwargs, max_seconds, limit):
     out.summary.update(
         force_rms=f["force_rms"], force_max=f["force_max"], power=f["power"],
         dissipation=f["dissipation"], tip_excursion=float(L * f["tip_range"] / 2.0),
-        le_rms=_ratio(f["force_rms"], s["rigid_force_rms"]),
-        le_max=_ratio(f["force_max"], s["rigid_force_max"]),
-        le_dissipation=_ratio(f["power"], s["rigid_power"]),
-        le_drag_dissipation=_ratio(f["dissipation"], s["rigid_dissipation"]),
+        **_effective_lengths(f, s),
         converged=steady,
         stopped_by="steady_means" if steady else "cycle_cap", period_multiple=0,
         averaged_cycles=len(window), mean_error=None if math.isinf(error) else error,
@@ -1068,6 +1065,18 @@ def _ratio(a, b):
     return a / b if abs(b) > 1e-300 else float("nan")
 
 
+def _effective_lengths(f, rigid):
+    """``le_rms``, ``le_max``, ``le_dissipation`` and ``le_drag_dissipation`` of the figures
+    ``f`` (force_rms, force_max, power, dissipation) against the rigid blade's in ``rigid``
+    (rigid_force_rms, ...). The drag-only one (C_D|u_n|^3 + C_F|u_t|^3, always >= 0) differs
+    from le_dissipation where the blade moves out of phase with the flow, because the inertia
+    terms also exchange work with a moving blade (about 1 % in the laboratory cases)."""
+    return dict(le_rms=_ratio(f["force_rms"], rigid["rigid_force_rms"]),
+                le_max=_ratio(f["force_max"], rigid["rigid_force_max"]),
+                le_dissipation=_ratio(f["power"], rigid["rigid_power"]),
+                le_drag_dissipation=_ratio(f["dissipation"], rigid["rigid_dissipation"]))
+
+
 def _drift(now, before):
     """Relative change of the force RMS and the power of the waves ``now`` from ``before``."""
     a, b = window_figures(now), window_figures(before)
@@ -1128,13 +1137,9 @@ def _result(out, params, forcing, n, steps, refinements, seconds, status, still_
         "force_mean": float(np.mean(F)),
         "rigid_force_rms": rrms,
         "rigid_force_max": rmax,
-        "le_rms": _ratio(rms, rrms),
-        "le_max": _ratio(fmax, rmax),
-        "le_dissipation": _ratio(P, Pr),
-        # the same from the drag dissipation alone (C_D|u_n|^3 + C_F|u_t|^3, always >= 0): the
-        # inertia terms also exchange work with the moving blade, so the two differ where the
-        # blade moves out of phase with the flow (about 1 % in the laboratory cases)
-        "le_drag_dissipation": _ratio(Dv, Dr),
+        **_effective_lengths(dict(force_rms=rms, force_max=fmax, power=P, dissipation=Dv),
+                             dict(rigid_force_rms=rrms, rigid_force_max=rmax, rigid_power=Pr,
+                                  rigid_dissipation=Dr)),
         "dissipation": Dv,
         "rigid_dissipation": Dr,
         "power": P,
