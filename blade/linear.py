@@ -132,6 +132,10 @@ def first_mode_stiffness(B, n=DEFAULT_NODES):
     _, K, _ = _operators(int(n), float(B))
     # the continuous operator is self-adjoint, so its eigenvalues are real; the ghost-node rows
     # make the matrix slightly unsymmetric, which leaves only round-off in the imaginary parts
+    if B >= 0.0:
+        # with no compression every eigenvalue is positive, so the first is the one nearest 0:
+        # shift-invert finds it at a few sparse solves' cost (a dense eig is 10x slower)
+        return float(spla.eigs(K, k=1, sigma=0.0, return_eigenvectors=False)[0].real)
     return float(np.linalg.eigvals(K.toarray()).real.min())
 
 

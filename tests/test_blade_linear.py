@@ -19,9 +19,10 @@ TABLE = dict(S=0.03, rho_ratio=0.9)     # the shipped table's fixed inputs
 
 
 def _solve(Ca, B, KC, L, **kw):
+    """The time-domain solver's summary (the table's S and rho_ratio unless given)."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        return blade.solve(Ca, B, KC, L, **TABLE, **kw).summary
+        return blade.solve(Ca, B, KC, L, **{**TABLE, **kw}).summary
 
 
 def test_first_mode_stiffness_limits():
@@ -110,9 +111,7 @@ def test_inertia_forces_make_l_e_exceed_one():
     for Ca, B, KC, L in ((0.316, 147.0, 3.0, 100.0), (0.681, 300.0, 5.28, 100.0)):
         kw = dict(S=1e-6, rho_ratio=0.9, CM=0.0)
         lin = solve_small_deflection(Ca, B, KC, L, **kw).summary
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            ref = blade.solve(Ca, B, KC, L, **kw).summary
+        ref = _solve(Ca, B, KC, L, **kw)
         assert lin["le_dissipation"] < 0.95 and ref["le_dissipation"] < 0.95
         assert lin["le_dissipation"] == pytest.approx(ref["le_dissipation"], rel=0.06)
 
@@ -165,14 +164,9 @@ def test_stiff_laboratory_cases_against_the_theory():
             lin = solve_small_deflection(**g, n=200).summary
         if lin["max_slope"] > 0.3:
             continue
-        ref = _solve_groups(g)
+        ref = _solve(**g)
         assert lin["le_rms"] == pytest.approx(ref["le_rms"], rel=0.04), r.case_id
         assert lin["le_dissipation"] == pytest.approx(ref["le_dissipation"], rel=0.03), r.case_id
         checked += 1
     assert checked >= 12
 
-
-def _solve_groups(g):
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        return blade.solve(**g).summary
