@@ -45,6 +45,14 @@ from .parallel import parallel_map
 SCENE_FORMAT = "canopy-waves scene table v1"
 #: relative interpolation error a table may show at its check points
 TOLERANCE = 0.005
+#: wall-time guard of one solve [s] unless the solve options name their own ``max_seconds``
+#: (``None``: none). The solves of the shipped scenarios take under a few seconds each
+#: (benchmarks/bench_scene_tables.py); without a guard one kelp blade of the Zhu et al. set with
+#: the projected added mass refined to n = 1024 at 7680 steps per period and ran for over
+#: 35 minutes. A guarded solve keeps what it had (the coarser grid's result when the guard
+#: stops a grid refinement, docs/numerics.md), and a solve the guard stopped short of a periodic
+#: state is a node flagged not converged (status 1), as any non-periodic blade is.
+SOLVE_SECONDS = 120.0
 #: lattice steps per octave of the first nodes along KC and T (refinement halves them locally)
 KC_STEPS_PER_OCTAVE = 2
 T_STEPS_PER_OCTAVE = 2
@@ -194,6 +202,9 @@ def solve_element(task):
     """Solve one point ``(props_dict, KC, T, solve_options)``: returns ``(KC, T, values,
     status, seconds)`` and never raises (a failed solve is status FAILED with NaN values)."""
     props, KC, T, options = task
+    # the default guard is not part of the cache key (the options as given are): a point
+    # solved without it is as good or better
+    options = {"max_seconds": SOLVE_SECONDS, **options}
     p = BladeProperties(**props)
     U = KC * p.width / T
     g = p.groups(U, T)
@@ -703,7 +714,8 @@ def build_scene_table(props, velocity, period, *, tolerance=TOLERANCE, solve_opt
         Largest relative interpolation error at the check points (default 0.5 %).
     solve_options : dict, optional
         Keywords of :func:`blade.solve` for every solve (default: its defaults, with the
-        accuracy controls).
+        accuracy controls, and a wall-time guard of :data:`SOLVE_SECONDS` per solve unless
+        they give their own ``max_seconds``).
     cache : bool
         Keep and reuse the solves on disk (``blade.io.cache_dir("scene")``).
     workers, scheduler

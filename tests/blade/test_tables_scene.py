@@ -135,3 +135,17 @@ def test_a_marsh_stem_is_solved_with_the_cylinder_law(cache):
         flat = blade.solve(**g.as_dict(), bed_gap=0.0).summary["le_dissipation"]
     assert float(tab.lookup(U, T)[0]) == pytest.approx(ref, rel=0.005)
     assert 0.8 < cd < 1.3 and flat < 0.95 * ref
+
+
+def test_a_solve_over_its_wall_time_guard_is_flagged_not_converged(monkeypatch):
+    """The default guard (SOLVE_SECONDS) stops a solve and flags it (status 1) instead of
+    letting one node hold up the scene; the options' own ``max_seconds = None`` lifts it and
+    the same point is periodic (status 0)."""
+    from blade.tables import scene
+
+    task = (asdict(BLADE), 20.0, 2.0)
+    monkeypatch.setattr(scene, "SOLVE_SECONDS", 1e-3)
+    _, _, vals, status, _ = solve_element(task + ({},))
+    assert status == scene.NOT_CONVERGED and math.isfinite(vals[0])
+    _, _, vals, status, _ = solve_element(task + ({"max_seconds": None},))
+    assert status == scene.OK
