@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from blade.constants import GRAVITY, RHO_SEAWATER
+from blade.constants import GRAVITY, NU_WATER, RHO_SEAWATER
 from blade.wavetheory import wavenumber
 
 from .._kernel import madsen_fw
@@ -95,7 +95,7 @@ def friction_madsen(freq, efth, depth, roughness=0.05, rho=RHO_SEAWATER, g=GRAVI
     return friction_jonswap(freq, efth, depth, cf=fw * g * urms / math.sqrt(2.0), rho=rho, g=g)
 
 
-def flume_damping_hunt1952(freq, depth, width, nu=1.0e-6, g=GRAVITY):
+def flume_damping_hunt1952(freq, depth, width, nu=NU_WATER, g=GRAVITY):
     """Amplitude decay rate ``k_i`` [m-1] of linear waves in a flume from the laminar (Stokes)
     boundary layers on its bed and side walls, ``a(x) = a_0 exp(-k_i x)`` (Hunt 1952):
 
@@ -115,7 +115,7 @@ def flume_damping_hunt1952(freq, depth, width, nu=1.0e-6, g=GRAVITY):
     width : float
         Flume width ``b`` [m] (``inf``: the bed alone).
     nu : float
-        Kinematic viscosity [m2 s-1].
+        Kinematic viscosity [m2 s-1] (default :data:`blade.constants.NU_WATER`, water at 20 C).
     """
     sigma = 2 * np.pi * np.asarray(freq, float)
     k = np.asarray(wavenumber(sigma, depth, g))
@@ -128,7 +128,8 @@ def flume_damping_hunt1952(freq, depth, width, nu=1.0e-6, g=GRAVITY):
     return 2.0 * k * np.sqrt(nu / (2.0 * sigma)) * (k * q + walls)
 
 
-def friction_flume_hunt1952(freq, efth, depth, width, nu=1.0e-6, rho=RHO_SEAWATER, g=GRAVITY):
+def friction_flume_hunt1952(freq, efth, depth, width, nu=NU_WATER, rho=RHO_SEAWATER,
+                            g=GRAVITY):
     """Dissipation ``D(f) = 2 k_i c_g rho g E(f)`` [W m-2 Hz-1] of the flume damping
     :func:`flume_damping_hunt1952` (``k_i`` decays the amplitude, so the energy flux decays at
     ``2 k_i``). In rate form ``2 k_i c_g = sqrt(2 nu sigma) (1 / b + k / sinh 2kh)``."""

@@ -189,6 +189,9 @@ def test_qb_satisfies_the_implicit_relation():
     np.testing.assert_allclose((1 - qb[inner]) / np.log(qb[inner]), -beta[inner] ** 2, rtol=1e-10)
     assert B.fraction_of_breaking_waves(1.2, 1.0) == 1.0
     assert B.fraction_of_breaking_waves(0.0, 1.0) == 0.0
+    # calm nodes beside breaking ones: every node gets its own root, the calm ones 0
+    np.testing.assert_array_equal(B.fraction_of_breaking_waves(np.r_[0.0, beta, 0.0], 1.0),
+                                  np.r_[0.0, qb, 0.0])
     # monotone in beta
     assert np.all(np.diff(qb) > 0)
     # brentq on the original relation agrees

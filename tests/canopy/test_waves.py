@@ -467,3 +467,34 @@ def test_jonswap_shape_at_unit_alpha_and_its_published_defaults():
     np.testing.assert_allclose(W.jonswap_shape(f, fp, 2.0, 0.1, 0.2),
                                g_ratio * jonswap(f, fp=fp, alpha=1.0, gamma=2.0, sigma_a=0.1,
                                                  sigma_b=0.2).values, rtol=1e-12)
+
+
+@pytest.mark.parametrize("depth", [0.0, -1.0, math.nan, math.inf])
+def test_tma_refuses_a_depth_that_is_not_positive_and_finite(depth):
+    with pytest.raises(ValueError, match=r"depth = .* m: must be > 0"):
+        W.tma_spectrum(W.frequency_grid(0.2, 3.0, 20), 0.1, 1.5, depth)
+
+
+def test_peak_period_is_the_vertex_of_the_parabola_through_the_maximum_and_its_neighbours():
+    """Documented rule of peak_period, the vertex found with numpy.polyfit: a Gaussian peak in
+    ln f next to the low end of the grid (a parabola through other points would put it
+    elsewhere); at an end of the grid the grid frequency, also on a grid of three."""
+    f = np.geomspace(0.1, 1.0, 8)
+    lf = np.log(f)
+    e = np.exp(-((lf - (lf[1] + 0.3 * (lf[2] - lf[1]))) / 0.4) ** 2)
+    assert int(np.argmax(e)) == 1
+    a, b, _ = np.polyfit(lf[0:3], e[0:3], 2)
+    assert W.peak_period(e, f) == pytest.approx(math.exp(b / (2 * a)), rel=1e-12)
+    f3 = np.array([0.2, 0.3, 0.5])
+    assert W.peak_period(np.array([1.0, 2.0, 3.0]), f3) == pytest.approx(2.0, rel=1e-15)
+    assert W.peak_period(np.array([3.0, 2.0, 1.0]), f3) == pytest.approx(5.0, rel=1e-15)
+
+
+def test_the_spectrum_readers_lift_the_command_lines_dask_mark(monkeypatch):
+    """canopy.cli hides dask from xarray with ``sys.modules["dask"] = None``; a spectrum reader
+    may need dask, so importing wavespectra through canopy removes the mark."""
+    import sys
+
+    monkeypatch.setitem(sys.modules, "dask", None)
+    W.import_wavespectra()
+    assert sys.modules.get("dask", "absent") is not None
