@@ -231,11 +231,13 @@ def cmd_run(args):
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             try:
-                # run(plan) as before when the bar is wanted: tests replace run with f(plan)
-                ds = run(plan) if not (args.quiet or args.no_progress) else \
-                    run(plan, progress=False)
+                # the fields, written without importing xarray, unless a figure or a SWAN
+                # file asks for the Dataset (docs/cli.md, "Start-up")
+                ds = run(plan, progress=not (args.quiet or args.no_progress), as_fields=True)
             finally:
                 print_warnings(caught)      # also those of a run that failed
+        if args.plot or args.swan is not None:
+            ds = ds.to_xarray()
         make_figure = None
         if args.plot:
             from .plots import plot_transect

@@ -1,11 +1,10 @@
-"""Assemble the output :class:`xarray.Dataset` of a transect run and write it atomically."""
+"""Assemble the output of a transect run (:class:`canopy.fields.RunFields`, or its
+:class:`xarray.Dataset`) and write it atomically."""
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
-import xarray as xr
 
+from .fields import RunFields
 from .waves import mean_period_tm01, mean_period_tm02, peak_period
 
 SOURCE = "canopy-waves"
@@ -17,11 +16,16 @@ def _var(dims, data, units, long_name, **attrs):
     return (dims, np.asarray(data), a)
 
 
-def to_dataset(plan, state, out, iterations=0, residual=0.0, elapsed=None, tables=None):
-    """Dataset with dims ``x`` (and ``freq`` for spectra), its summary as ``summary_*``
-    attributes (:func:`canopy.summary.attach_summary`); see :mod:`canopy.transect`.
-    ``tables``: the attributes of the scene tables that served the run
-    (:meth:`canopy.effective_length.SceneTables.attrs`)."""
+def to_dataset(plan, state, out, **kw):
+    """:func:`to_fields` as an :class:`xarray.Dataset`."""
+    return to_fields(plan, state, out, **kw).to_xarray()
+
+
+def to_fields(plan, state, out, iterations=0, residual=0.0, elapsed=None, tables=None):
+    """The output (:class:`canopy.fields.RunFields`) with dims ``x`` (and ``freq`` for
+    spectra), its summary as ``summary_*`` attributes (:func:`canopy.summary.attach_summary`);
+    see :mod:`canopy.transect`. ``tables``: the attributes of the scene tables that served the
+    run (:meth:`canopy.effective_length.SceneTables.attrs`)."""
     rhog = plan.rho * plan.g
     E = out["E"]
     wf = plan.weights
@@ -152,7 +156,6 @@ def to_dataset(plan, state, out, iterations=0, residual=0.0, elapsed=None, table
                                          f"orbital velocity amplitude at the top of {n}",
                                          comment=absent)
 
-    ds = xr.Dataset(data, coords=coords)
     active = [t for t, (on, _) in plan.terms.items() if on]
     inactive = [t for t, (on, _) in plan.terms.items() if not on]
     attrs = {
@@ -189,10 +192,9 @@ def to_dataset(plan, state, out, iterations=0, residual=0.0, elapsed=None, table
         attrs["scenario"] = str(plan.meta["scenario"])
     if elapsed is not None:
         attrs["run_time_s"] = float(elapsed)
-    ds.attrs.update(attrs)
     from .summary import attach_summary
 
-    return attach_summary(ds)
+    return attach_summary(RunFields(coords, data, attrs))
 
 
 class FigureError(RuntimeError):
@@ -219,14 +221,18 @@ def _option_variables(data, n, co, absent):
 
 
 def write_dataset_and_figure(ds, path, plot_path=None, make_figure=None, dpi=120):
-    """Write ``ds`` to netCDF and then, if ``plot_path`` is given, ``make_figure(ds)`` to it,
+    """Write ``ds`` (a Dataset or :class:`canopy.fields.RunFields`) to netCDF and then, if
+    ``plot_path`` is given, ``make_figure(ds)`` to it,
     each atomically (:mod:`blade.io`: a temporary file renamed over the target when complete,
     so an error never leaves a partial file). A failed figure never costs the netCDF: the
     netCDF is written first and a failure of the figure raises :class:`FigureError` after it.
     """
     from blade.io import save_figure, write_netcdf
 
-    write_netcdf(ds, path)
+    if isinstance(ds, RunFields):
+        ds.to_netcdf(path)
+    else:
+        write_netcdf(ds, path)
     if plot_path is not None:
         try:
             save_figure(make_figure(ds), plot_path, dpi=dpi)

@@ -254,7 +254,7 @@ def _runaway_law_text(plan, state):
     return ""
 
 
-def run(plan: Plan, progress=True, tables=None):
+def run(plan: Plan, progress=True, tables=None, *, as_fields=False):
     """Integrate the wave-energy balance of ``plan`` along the transect.
 
     Parameters
@@ -270,6 +270,10 @@ def run(plan: Plan, progress=True, tables=None):
         (:class:`blade.tables.BladeProperties`), or None for a new
         :class:`blade.tables.SceneTable` (:class:`canopy.effective_length.SceneTables`; the
         sweeps and ensembles use it).
+    as_fields : bool
+        Return the output as :class:`canopy.fields.RunFields` (the same variables as plain
+        arrays, written to netCDF without xarray: the command line's start-up) instead of the
+        Dataset.
 
     Returns
     -------
@@ -339,7 +343,8 @@ def run(plan: Plan, progress=True, tables=None):
     if bar is not None:
         bar.close()
     _check_finite(out)
-    from .output import to_dataset
+    from .output import to_fields
 
-    return to_dataset(plan, state, out, iterations=iterations, residual=residual,
-                      elapsed=time.perf_counter() - t0, tables=scene_tables.attrs())
+    fields = to_fields(plan, state, out, iterations=iterations, residual=residual,
+                       elapsed=time.perf_counter() - t0, tables=scene_tables.attrs())
+    return fields if as_fields else fields.to_xarray()

@@ -93,7 +93,7 @@ def test_bad_input_writes_nothing(tmp_path, capsys, monkeypatch, case):
 def test_failure_during_run_leaves_no_file(tmp_path, monkeypatch, capsys):
     import canopy.transect as T
 
-    def broken(plan):
+    def broken(plan, **kw):
         raise RuntimeError("simulated failure")
 
     monkeypatch.setattr(T, "run", broken)

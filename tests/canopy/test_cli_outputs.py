@@ -123,15 +123,20 @@ def test_ctrl_c_exits_130_and_writes_nothing(tmp_path, capsys, monkeypatch):
 
 
 def test_ctrl_c_while_writing_leaves_no_temporary_file(tmp_path, monkeypatch):
-    import xarray as xr
+    import canopy.fields as F
 
-    def interrupted(self, path, *a, **k):
-        open(path, "wb").write(b"partial")
-        raise KeyboardInterrupt
+    calls = []
 
-    monkeypatch.setattr(xr.Dataset, "to_netcdf", interrupted)
+    def interrupted(nc, name, f, fill):
+        calls.append(name)
+        if len(calls) == 3:          # with two variables already in the temporary file
+            raise KeyboardInterrupt
+        return write(nc, name, f, fill)
+
+    write = F._variable
+    monkeypatch.setattr(F, "_variable", interrupted)
     assert cli.main(["run", str(FLUME), "-o", str(tmp_path / "o.nc"), "-q"]) == 130
-    assert list(tmp_path.iterdir()) == []
+    assert len(calls) == 3 and list(tmp_path.iterdir()) == []
 
 
 # ---- defect 8: messages and warnings as sentences ---------------------------------------------
