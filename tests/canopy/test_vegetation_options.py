@@ -162,6 +162,16 @@ def test_reference_heights():
     assert w.sum() == pytest.approx(1.0)
     # the weights integrate a linear profile exactly: the mean height is the layer's middle
     np.testing.assert_allclose(z @ w, [0.35, 0.25])
+    # the Gauss-Legendre points of the upright element [0.1, 0.6] (cut at 0.4 m of water)
+    nodes, _ = np.polynomial.legendre.leggauss(w.size)
+    np.testing.assert_allclose(z, [0.35 + 0.25 * nodes, 0.25 + 0.15 * nodes], rtol=1e-14)
+    # a hanging element's free end is its lower end: 1.5 m below a line 1 m under the surface
+    down = VegetationComponent(name="k", x=(0, 1), density=10, height=1.5, width=0.02,
+                               thickness=1e-3, youngs_modulus=1e7, material_density=1100,
+                               drag="effective-length", suspended_depth=1.0, orientation="down")
+    z, w = reference_heights(down, np.array([4.0]), "free-end")
+    np.testing.assert_allclose(z[:, 0], [1.5])
+    np.testing.assert_array_equal(w, [1.0])
 
 
 def test_element_mean_velocity_is_the_rms_over_the_blade():
@@ -176,6 +186,82 @@ def test_element_mean_velocity_is_the_rms_over_the_blade():
     rms = math.sqrt(quad(lambda z: float(orbital_velocity_amplitude(H, T, DEPTH, z)) ** 2,
                          0, 1.5)[0] / 1.5)
     assert float(ds.velocity_b[i]) == pytest.approx(rms, rel=1e-6)
+
+
+def _incident(plan):
+    """The incident waves at every node (flat bed, before any dissipation) and all nodes."""
+    E = (np.array([plan.waves.variance]) if plan.monochromatic else plan.waves.efth)
+    return np.broadcast_to(E, (plan.x.size, E.size)).copy(), np.arange(plan.x.size)
+
+
+def test_free_end_velocity_is_the_orbital_velocity_at_the_upright_top():
+    from canopy.elements import velocities
+
+    comp = VegetationComponent(name="b", x=(10, 60), density=100, height=0.8, width=0.01,
+                               thickness=3e-4, youngs_modulus=1e9, material_density=900,
+                               drag="effective-length", base=0.3)
+    plan = scene(VegetationOptions(blade_velocity="free-end"), [comp])
+    E, nodes = _incident(plan)
+    U, period, per_frequency = velocities(plan.components[0], E, plan, nodes)
+    H = math.sqrt(8.0 * plan.waves.variance)
+    assert not per_frequency and np.all(period == T)
+    np.testing.assert_allclose(U, float(orbital_velocity_amplitude(H, T, DEPTH, 1.1)), rtol=1e-12)
+
+
+def test_per_frequency_element_mean_velocity_is_sqrt2_times_the_rms_over_element_and_spectrum():
+    """``U = sqrt(2) sigma_u``, ``sigma_u^2`` the variance of the orbital velocity averaged over
+    the upright element (0.2-1.2 m) and summed over the spectrum: written out with quad."""
+    from scipy.integrate import quad
+
+    from blade.wavetheory import velocity_profile_squared
+    from canopy.elements import velocities
+    from canopy.waves import frequency_grid, jonswap_spectrum
+
+    comp = VegetationComponent(name="b", x=(10, 60), density=100, height=1.0, width=0.01,
+                               thickness=3e-4, youngs_modulus=1e9, material_density=900,
+                               drag="effective-length", base=0.2, mode="per-frequency")
+    waves = jonswap_spectrum(frequency_grid(0.1, 1.0, 12), 0.5, 5.0)
+    plan = make_plan(Bathymetry([0, 80], [DEPTH, DEPTH]), waves, [comp], dx=0.5,
+                     vegetation_options=VegetationOptions(blade_velocity="element-mean"))
+    E, nodes = _incident(plan)
+    U, period, per_frequency = velocities(plan.components[0], E, plan, nodes[:1])
+    sigma = 2 * np.pi * plan.freq
+    k = np.asarray(wavenumber(sigma, DEPTH))
+
+    def variance(z):
+        return float(np.sum(plan.weights * E[0] * sigma ** 2
+                            * velocity_profile_squared(k, DEPTH, z)))
+
+    ref = math.sqrt(2.0 * quad(variance, 0.2, 1.2)[0] / 1.0)
+    assert per_frequency and U[0] == pytest.approx(ref, rel=1e-6)
+
+
+@pytest.mark.parametrize("section", ["flat", "cylinder"])
+def test_in_canopy_ratio_of_a_flexible_element_takes_its_sections_law(section):
+    """alpha_w (Lowe et al. 2005) of an element without a constant C_D: the free-stream KC at
+    its top, Graham's C_D for a blade or the cylinder law (with Re) for a stem, and the solid
+    area b d or pi b^2 / 4; the inputs written out here."""
+    from blade import coefficients as C
+    from canopy.elements import in_canopy_ratio
+
+    d = 3e-4 if section == "flat" else None
+    comp = VegetationComponent(name="b", x=(10, 60), density=400, height=0.6, width=0.008,
+                               thickness=d, youngs_modulus=1e9, material_density=900,
+                               drag="effective-length", cross_section=section)
+    plan = scene(VegetationOptions(in_canopy_flow="lowe2005"), [comp])
+    E, nodes = _incident(plan)
+    alpha = in_canopy_ratio(plan.components[0], E, plan, nodes[:1])
+    H = math.sqrt(8.0 * plan.waves.variance)
+    U = float(orbital_velocity_amplitude(H, T, DEPTH, 0.6))
+    KC = U * T / 0.008
+    if section == "flat":
+        cd, area = C.drag_coefficient_graham(KC), 0.008 * 3e-4
+    else:
+        cd, area = C.drag_coefficient_cylinder(KC, U * 0.008 / plan.nu), math.pi * 0.008 ** 2 / 4
+    ref = velocity_ratio_lowe2005(U * T / (2 * math.pi), 0.6, 400 * 0.008 * 0.6, 400 * area,
+                                  float(cd), CM=1.0, CF=0.01)
+    assert float(alpha[0]) == pytest.approx(float(ref), rel=1e-12)
+    assert 0.0 < float(ref) < 1.0
 
 
 def test_steady_drag_coefficients_of_a_flat_blade_are_the_plate_value():
