@@ -34,7 +34,8 @@ class FakeTable:
     def __call__(self, Ca, B, L, KC, kind="dissipation", table=None, method="table",
                  return_extrapolated=False):
         Ca, B, L, KC = np.broadcast_arrays(*(np.asarray(a, float) for a in (Ca, B, L, KC)))
-        self.calls.append(dict(Ca=Ca.copy(), B=B.copy(), L=L.copy(), KC=KC.copy(), kind=kind))
+        self.calls.append(dict(Ca=Ca.copy(), B=B.copy(), L=L.copy(), KC=KC.copy(), kind=kind,
+                               table=table))
         v = np.asarray(self.fn(Ca, B, L, KC), float)
         mask = Ca > 1e3
         return (v, mask) if return_extrapolated else v
@@ -482,3 +483,77 @@ def test_out_of_table_points_warn_once_with_the_fraction(monkeypatch):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         run(make_plan(BATHY, SPEC, [blades(cd=1.0)], dx=0.5))     # FakeTable: Ca < 1e3 here
+
+
+def test_a_component_naming_a_table_is_served_by_that_table(fake, monkeypatch):
+    from canopy import effective_length
+
+    mine = object()
+    monkeypatch.setattr(effective_length, "open_table",
+                        lambda comp: None if comp.table == "shipped" else mine)
+    for table, expect in (("shipped", None), ("mine.nc", mine)):
+        elements._call_effective_length(blades(table=table), np.array([10.0]), 1.0,
+                                        np.array([2.0]), np.array([20.0]))
+        assert fake.calls[-1]["table"] is expect
+
+
+def _incident(plan):
+    E = np.array([plan.waves.variance]) if plan.monochromatic else plan.waves.efth
+    return np.broadcast_to(E, (plan.x.size, E.size)).copy(), np.arange(plan.x.size)
+
+
+def test_per_frequency_options_scale_each_frequency(fake):
+    """Per frequency (l_e/l = 0.5 from the fake at every f): the in-canopy flow scales every
+    frequency's dissipation by alpha_w^3, and Stokes' factor is that of the representative
+    wave over each frequency's layer, from the raised base to base + l_e."""
+    from canopy.dissipation.nonlinear import stokes2_dissipation_factor
+    from canopy.vegetation_options import VegetationOptions
+
+    comp = blades(mode="per-frequency", cd=1.0, base=0.1)
+    opts = VegetationOptions(in_canopy_flow="lowe2005", kinematics="stokes2")
+    plan = make_plan(BATHY, SPEC, [comp], dx=0.5, vegetation_options=opts)
+    E, nodes = _incident(plan)
+    c = plan.components[0]
+    co = elements.evaluate(c, E, plan, nodes)
+    alpha = elements.in_canopy_ratio(c, E, plan, nodes)
+    H, T = elements.representative_wave(E, plan.freq, plan.weights, False)
+    nl = stokes2_dissipation_factor(H[0], T[0], 0.6, 0.1, 0.1 + 0.5 * 0.3)
+    assert co.le_l.shape == (plan.x.size, plan.freq.size) and 0 < alpha[0] < 1
+    np.testing.assert_allclose(co.nonlinear, nl, rtol=1e-12)
+    np.testing.assert_allclose(co.dissipation_factor,
+                               np.broadcast_to(alpha[:, None] ** 3 * nl, co.le_l.shape),
+                               rtol=1e-12)
+    # the blade meets the reduced velocity
+    U, _, _ = elements.velocities(c, E, plan, nodes)
+    np.testing.assert_allclose(co.velocity, alpha * U, rtol=1e-12)
+
+
+def test_coefficients_of_a_scene_table_component_need_the_runs_tables():
+    plan = make_plan(BATHY, SPEC, [blades(table="scene", extrapolate=False)], dx=0.5)
+    E, nodes = _incident(plan)
+    with pytest.raises(RuntimeError, match="uses a scene table"):
+        elements._coefficients(plan.components[0], E, plan, nodes, None, None)
+
+
+@pytest.mark.parametrize("section", ["flat", "cylinder"])
+def test_steady_drag_coefficients_with_a_4d_table(section):
+    """physics.drag_coefficients = "steady" with the 4-D table: Graham's steady flat plate
+    (1.95, Luhar & Nepf 2016 section 2.2) or Cheng's (2013) steady cylinder at the element's Re."""
+    from blade import coefficients as C
+
+    comp = blades(cross_section=section, thickness=3e-4 if section == "flat" else None)
+    U, KC = np.array([0.05, 0.2]), np.array([10.0, 40.0])
+    cd = elements._drag_coefficient(comp, U, KC, 1e-6, "steady")
+    if section == "flat":
+        np.testing.assert_array_equal(cd, 1.95)
+    else:
+        np.testing.assert_allclose(cd, C.drag_coefficient_cheng2013(U * 0.005 / 1e-6))
+        assert np.all(cd != C.drag_coefficient_cylinder(KC, U * 0.005 / 1e-6))
+
+
+def test_no_present_points_no_extrapolation_warning():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        elements.warn_extrapolated(blades(), elements.Coefficients(
+            le_l=np.full(4, np.nan), cd=np.full(4, np.nan), velocity=np.full(4, np.nan),
+            extrapolated=np.full(4, np.nan)))
