@@ -16,11 +16,6 @@ def _var(dims, data, units, long_name, **attrs):
     return (dims, np.asarray(data), a)
 
 
-def to_dataset(plan, state, out, **kw):
-    """:func:`to_fields` as an :class:`xarray.Dataset`."""
-    return to_fields(plan, state, out, **kw).to_xarray()
-
-
 def to_fields(plan, state, out, iterations=0, residual=0.0, elapsed=None, tables=None):
     """The output (:class:`canopy.fields.RunFields`) with dims ``x`` (and ``freq`` for
     spectra), its summary as ``summary_*`` attributes (:func:`canopy.summary.attach_summary`);
