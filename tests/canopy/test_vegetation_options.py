@@ -127,11 +127,14 @@ def test_in_canopy_flow_scales_a_rigid_canopy_by_alpha_cubed_at_its_edge():
                                     200 * math.pi * 0.01**2 / 4, 1.0, CM=1.0, CF=0.01)
     assert float(low.velocity_ratio_stems[i]) == pytest.approx(float(alpha), rel=1e-9)
     assert d1 / d0 == pytest.approx(float(alpha) ** 3, rel=1e-6)
-    # a rigid element's layer is its submerged height: all of a 0.5 m stem in 3 m of water
+    # the option keeps a rigid element's layer (all of a 0.5 m stem in 3 m of water): only
+    # alpha^3 changes at the edge
+    short0 = run(scene(None, [rigid(height=0.5)]), progress=False)
     short = run(scene(VegetationOptions(in_canopy_flow="lowe2005"), [rigid(height=0.5)]),
                 progress=False)
-    le = short.le_l_stems.values
-    np.testing.assert_array_equal(le[np.isfinite(le)], 1.0)
+    i, d0 = _edge(short0, "stems")
+    _, d1 = _edge(short, "stems")
+    assert d1 / d0 == pytest.approx(float(short.velocity_ratio_stems[i]) ** 3, rel=1e-6)
     assert float(low.height[-1]) > float(base.height[-1])
 
 
