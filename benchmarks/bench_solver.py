@@ -152,6 +152,7 @@ def bench(which, reps, N, theta, ucos, usin, wcos, wsin, cD, cF, cAM, cFK, mI, L
     R = np.zeros(N)
     Kb = np.zeros(N)
     y = np.zeros(N)
+    rotated = True     # as in a step: the sweep left the accepted state's cos/sin
     alpha = np.zeros(N)
     betar = np.zeros(N)
     betai = np.zeros(N)

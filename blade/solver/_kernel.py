@@ -33,10 +33,11 @@ velocity over ``U_w``, forces per length over ``EI/l^3``.
 
 One time step, pass by pass (``run_blade``)
 -------------------------------------------
-A step is two evaluations of a state (each with one ``sincos`` per segment) and one O(N) solve;
-everything else rides along in their passes, because the step is bound by the ``sincos`` calls,
-the chain of dependent divisions in the elimination and the traffic through some 20 arrays of N
-values, not by arithmetic (docs/performance.md, "Where the time goes").
+A step is two evaluations of a state and one O(N) solve; everything else rides along in their
+passes. Only the iterate's evaluation calls ``sincos`` (once per segment): the accepted state
+takes its cos/sin rotated by the last correction in the sweep. The step is bound by the
+``sincos`` calls, the chain of dependent divisions in the elimination and the traffic through
+some 20 arrays of N values, not by arithmetic (docs/performance.md, "Where the time goes").
 
 1. :func:`_newton`, per iteration:
 
@@ -45,7 +46,8 @@ values, not by arithmetic (docs/performance.md, "Where the time goes").
      (:func:`_segment_force`) and what the iteration matrix needs of it (``D = df/dtheta``,
      the bed stiffness, the diagonals A, Bt);
    * :func:`_sweep`: tip to base the internal force G, the residual and the tension of each
-     segment together with the elimination; base to tip the correction y and its largest entry;
+     segment together with the elimination; base to tip the correction y, its largest entry,
+     and the cos/sin rotated by it;
    * the update of the angles (trust region).
 
 2. :func:`_evaluate_accepted` (base to tip) at the converged angles: the same force law, and in
@@ -290,7 +292,7 @@ def _evaluate_accepted(N, h, ths, a, hvr, hvi, har, hai, hth,
                        cD, cF, cAM, cFK, mI, B, L, zbed, kbed, amr,
                        cth, sth, fr, fi, xr, xi, vr, vi,
                        x1r, x1i, v1r, v1i, theta, th_old, an, q, linear, thp,
-                       th_row, xr_row, xi_row):
+                       th_row, xr_row, xi_row, rotated):
     """The state at the converged angles ``ths``, and everything the step keeps of it, in one
     pass from the base (the state is computed once and used while it is in registers):
 
@@ -306,6 +308,9 @@ def _evaluate_accepted(N, h, ths, a, hvr, hvi, har, hai, hth,
       ``3 (theta^{n+1} - theta^n) + theta^{n-1}``. The levels before (``x1r``, ``x1i``,
       ``v1r``, ``v1i``, ``theta``, ``th_old``) are only read, so a step that went through the
       bed can still be redone from them (sub-cycling rewrites the history it uses).
+
+    ``rotated``: ``cth``, ``sth`` already hold the cos/sin of ``ths`` (after a converged Newton
+    iteration the sweep rotated them by the correction, :func:`_sweep`); else they are computed.
 
     Returns (tip x, tip z, through the bed, power, dissipation, drag, friction, added mass,
     Froude-Krylov, inertia)."""
@@ -324,7 +329,8 @@ def _evaluate_accepted(N, h, ths, a, hvr, hvi, har, hai, hth,
     ffk = 0.0
     fin = 0.0
     ffric = 0.0
-    _cos_sin(N, ths, cth, sth)
+    if not rotated:   # else the sweep left the cos/sin of the accepted angles (_sweep)
+        _cos_sin(N, ths, cth, sth)
     xr_acc = 0.0
     xi_acc = 0.0
     for k in range(N):
@@ -385,7 +391,15 @@ def _evaluate_accepted(N, h, ths, a, hvr, hvi, har, hai, hth,
 @njit(cache=True)
 def _sweep(N, h, ths, cth, sth, fr, fi, A, Bt, Dr, Di, Kb, y, alpha, betar, betai, gamma):
     """The residual of the angles ``ths`` and the Newton correction y for it, in O(N) (see module
-    docstring); returns the largest ``|y_k|``.
+    docstring); returns the largest ``|y_k|``. The forward pass also rotates ``cth``, ``sth``
+    by the correction (``cos(t + y) = cos t cos y - sin t sin y``, with ``cos y``, ``sin y`` by
+    their series to ``y^4`` and ``y^5``): they are the cos/sin of ``ths + y``, which the
+    accepted state uses when the iteration converged with the full step (``|y| < 1e-3`` at the
+    default ``newton_tol``, where the series is exact to rounding; at any larger accepted
+    correction its error ``y^6/720`` is far below the iteration's own, ``y^2``). Any other
+    caller recomputes them (:func:`_cos_sin`). This rides along in the forward pass, whose
+    chain of dependent operations leaves the arithmetic units idle, and saves the accepted
+    state its ``sincos`` calls (docs/performance.md).
 
     The backward pass runs from the tip, as the internal force does: it integrates
     ``G = int_s^1 f ds'`` (midpoint rule, as :func:`_tip_tension`), forms the residual
@@ -491,16 +505,30 @@ def _sweep(N, h, ths, cth, sth, fr, fi, A, Bt, Dr, Di, Kb, y, alpha, betar, beta
     ay = abs(y0)
     if ay > ymax:
         ymax = ay
-    Wr = h * cth[0] * y0
-    Wi = -h * sth[0] * y0
+    c = cth[0]
+    s = sth[0]
+    Wr = h * c * y0
+    Wi = -h * s * y0
+    d2 = y0 * y0
+    cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0))
+    sd = y0 * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0)))
+    cth[0] = c * cd - s * sd
+    sth[0] = s * cd + c * sd
     for k in range(1, N):
         yk = alpha[k] * y[k - 1] + betar[k] * Wr + betai[k] * Wi + gamma[k]
         y[k] = yk
         ay = abs(yk)
         if ay > ymax:   # (a NaN never passes: the caller's blow-up test sees the rest)
             ymax = ay
-        Wr += h * cth[k] * yk
-        Wi -= h * sth[k] * yk
+        c = cth[k]
+        s = sth[k]
+        Wr += h * c * yk
+        Wi -= h * s * yk
+        d2 = yk * yk
+        cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0))
+        sd = yk * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0)))
+        cth[k] = c * cd - s * sd
+        sth[k] = s * cd + c * sd
     return ymax
 
 
@@ -767,7 +795,7 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                     tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin, ramp, dramp,
                     cD, cF, cAM, cFK, mI, B, L, zbed, kbed, amr, cth, sth, fr, fi, xr, xi, vr, vi,
                     x1r, x1i, v1r, v1i, theta, th_old, 1.5 / dt, 0.5 / dt, age == 1, thp,
-                    th_hist[j], xr_hist[j], xi_hist[j])
+                    th_hist[j], xr_hist[j], xi_hist[j], True)
                 if deep:
                     code = 3  # converged, but through the bed: the step is too long
             if code != 0:
@@ -833,7 +861,7 @@ def run_blade(N, steps, max_cycles, ramp_cycles, tol, newton_tol, max_newton,
                     tc, ts, nh, z0, dz, nz, ucos, usin, wcos, wsin, ramp, dramp,
                     cD, cF, cAM, cFK, mI, B, L, zbed, kbed, amr, cth, sth, fr, fi, xr, xi, vr, vi,
                     x1r, x1i, v1r, v1i, theta, th_old, 1.5 / dt, 0.5 / dt, age == 1, thp,
-                    th_hist[j], xr_hist[j], xi_hist[j])
+                    th_hist[j], xr_hist[j], xi_hist[j], False)
             # accept the step: the new level becomes the last one and the predictor the next
             # iterate by swapping the buffers' roles (no copies)
             x1r, xr = xr, x1r

@@ -155,10 +155,21 @@ def test_failed_run_on_keeps_the_cap_means_and_says_so(fail_runs_where):
 def test_run_on_that_fails_later_keeps_the_means_so_far(fail_runs_where):
     """A later run past the cap fails: the means of the waves run so far are reported,
     flagged, with their estimate and a warning."""
-    fail_runs_where(lambda k: k.get("warm_levels") is not None
-                    and k["max_cycles"] not in (MEAN_MIN_CYCLES, 150))
+    # the runs past the cap continue the last one exactly as given; the first asks for
+    # MEAN_MIN_CYCLES waves and succeeds, the next (however many waves the estimate asks for:
+    # that depends on this never-periodic blade's trajectory to the last bit) fails
+    continuations = []
+
+    def second_continuation(k):
+        if k["warm_levels"] is None or not k["as_given"]:
+            return False
+        continuations.append(k["max_cycles"])
+        return len(continuations) > 1
+
+    fail_runs_where(second_continuation)
     with pytest.warns(RuntimeWarning, match="stopped by a failure"):
         s = blade.solve(**F0140).summary
     assert not s["converged"] and s["stopped_by"] == "cycle_cap"
+    assert continuations[0] == MEAN_MIN_CYCLES and len(continuations) == 2
     assert s["averaged_cycles"] == MEAN_MIN_CYCLES and s["cycles"] == 150 + MEAN_MIN_CYCLES
     assert math.isfinite(s["mean_error"]) and s["mean_error"] > MEAN_ERROR_LIMIT
