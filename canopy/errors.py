@@ -66,10 +66,11 @@ def format_value(value):
             return "inf" if value > 0 else "-inf"
         text = repr(value)              # the shortest text that reads back as the same number
         if "e" in text or abs(value) >= 1e6:
-            mantissa, exp = f"{value:e}".split("e")
+            # the fewest mantissa digits that read back as the same number (formatted by
+            # Python, so subnormals such as 5e-324 need no division by 10**exp)
             for digits in range(0, 17):
-                mantissa = f"{value / 10.0 ** int(exp):.{digits}f}"
-                if float(f"{mantissa}e{int(exp)}") == value:
+                mantissa, exp = f"{value:.{digits}e}".split("e")
+                if float(f"{mantissa}e{exp}") == value:
                     break
             text = f"{mantissa}e{int(exp)}"
         return text

@@ -233,3 +233,16 @@ def test_corrupted_toml_text_is_exit_2_and_writes_nothing(tmp_path_factory, caps
 @pytest.mark.parametrize("doc", [None, 3, [1, 2], "text"])
 def test_a_document_that_is_not_a_table_is_a_scenario_error(doc):
     assert isinstance(_parse(doc), ScenarioError)
+
+
+@given(st.floats(allow_nan=True, allow_infinity=True))
+def test_a_number_in_a_message_reads_back_as_toml_to_the_same_number(x):
+    """Messages quote values as TOML (canopy.errors.format_value): any float, subnormals such
+    as 5e-324 included (hypothesis found one that raised ZeroDivisionError), reads back with
+    tomllib as the same number."""
+    from canopy.errors import format_value
+
+    text = format_value(x)
+    back = tomllib.loads(f"v = {text}")["v"]
+    assert (math.isnan(x) and math.isnan(back)) or back == x, text
+    assert format_value(5e-324) == "5e-324" and format_value(2.5e-5) == "2.5e-5"
