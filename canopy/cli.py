@@ -233,11 +233,10 @@ def cmd_run(args):
             try:
                 # the fields, written without importing xarray, unless a figure or a SWAN
                 # file asks for the Dataset (docs/cli.md, "Start-up")
-                ds = run(plan, progress=not (args.quiet or args.no_progress), as_fields=True)
+                ds = run(plan, progress=not (args.quiet or args.no_progress),
+                         as_fields=not (args.plot or args.swan is not None))
             finally:
                 print_warnings(caught)      # also those of a run that failed
-        if args.plot or args.swan is not None:
-            ds = ds.to_xarray()
         make_figure = None
         if args.plot:
             from .plots import plot_transect

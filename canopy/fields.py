@@ -28,10 +28,6 @@ class Field:
     values: np.ndarray
     attrs: dict = field(default_factory=dict)
 
-    @property
-    def dtype(self):
-        return self.values.dtype
-
 
 class RunFields:
     """Coordinates and data variables (name -> ``(dims, values, attrs)``) and global attributes
