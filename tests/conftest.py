@@ -32,3 +32,17 @@ def fail_runs_where(monkeypatch):
             return real(problem, run)
         monkeypatch.setattr(march, "solve_on_grid", stand_in)
     return install
+
+
+@pytest.fixture
+def incident():
+    """``incident(plan)`` -> ``(E, nodes)``: the offshore waves at every node of a flat-bed
+    plan, shape (nx, nf), before any dissipation, and all node indices (for the
+    canopy.elements functions that take the local wave field)."""
+    import numpy as np
+
+    def waves_everywhere(plan):
+        E = np.array([plan.waves.variance]) if plan.monochromatic else plan.waves.efth
+        return np.broadcast_to(E, (plan.x.size, E.size)).copy(), np.arange(plan.x.size)
+
+    return waves_everywhere

@@ -497,12 +497,7 @@ def test_a_component_naming_a_table_is_served_by_that_table(fake, monkeypatch):
         assert fake.calls[-1]["table"] is expect
 
 
-def _incident(plan):
-    E = np.array([plan.waves.variance]) if plan.monochromatic else plan.waves.efth
-    return np.broadcast_to(E, (plan.x.size, E.size)).copy(), np.arange(plan.x.size)
-
-
-def test_per_frequency_options_scale_each_frequency(fake):
+def test_per_frequency_options_scale_each_frequency(fake, incident):
     """Per frequency (l_e/l = 0.5 from the fake at every f): the in-canopy flow scales every
     frequency's dissipation by alpha_w^3, and Stokes' factor is that of the representative
     wave over each frequency's layer, from the raised base to base + l_e."""
@@ -512,7 +507,7 @@ def test_per_frequency_options_scale_each_frequency(fake):
     comp = blades(mode="per-frequency", cd=1.0, base=0.1)
     opts = VegetationOptions(in_canopy_flow="lowe2005", kinematics="stokes2")
     plan = make_plan(BATHY, SPEC, [comp], dx=0.5, vegetation_options=opts)
-    E, nodes = _incident(plan)
+    E, nodes = incident(plan)
     c = plan.components[0]
     co = elements.evaluate(c, E, plan, nodes)
     alpha = elements.in_canopy_ratio(c, E, plan, nodes)
@@ -528,9 +523,9 @@ def test_per_frequency_options_scale_each_frequency(fake):
     np.testing.assert_allclose(co.velocity, alpha * U, rtol=1e-12)
 
 
-def test_coefficients_of_a_scene_table_component_need_the_runs_tables():
+def test_coefficients_of_a_scene_table_component_need_the_runs_tables(incident):
     plan = make_plan(BATHY, SPEC, [blades(table="scene", extrapolate=False)], dx=0.5)
-    E, nodes = _incident(plan)
+    E, nodes = incident(plan)
     with pytest.raises(RuntimeError, match="uses a scene table"):
         elements._coefficients(plan.components[0], E, plan, nodes, None, None)
 

@@ -196,27 +196,22 @@ def test_element_mean_velocity_is_the_rms_over_the_blade():
     assert float(ds.velocity_b[i]) == pytest.approx(rms, rel=1e-6)
 
 
-def _incident(plan):
-    """The incident waves at every node (flat bed, before any dissipation) and all nodes."""
-    E = (np.array([plan.waves.variance]) if plan.monochromatic else plan.waves.efth)
-    return np.broadcast_to(E, (plan.x.size, E.size)).copy(), np.arange(plan.x.size)
-
-
-def test_free_end_velocity_is_the_orbital_velocity_at_the_upright_top():
+def test_free_end_velocity_is_the_orbital_velocity_at_the_upright_top(incident):
     from canopy.elements import velocities
 
     comp = VegetationComponent(name="b", x=(10, 60), density=100, height=0.8, width=0.01,
                                thickness=3e-4, youngs_modulus=1e9, material_density=900,
                                drag="effective-length", base=0.3)
     plan = scene(VegetationOptions(blade_velocity="free-end"), [comp])
-    E, nodes = _incident(plan)
+    E, nodes = incident(plan)
     U, period, per_frequency = velocities(plan.components[0], E, plan, nodes)
     H = math.sqrt(8.0 * plan.waves.variance)
     assert not per_frequency and np.all(period == T)
     np.testing.assert_allclose(U, float(orbital_velocity_amplitude(H, T, DEPTH, 1.1)), rtol=1e-12)
 
 
-def test_per_frequency_element_mean_velocity_is_sqrt2_times_the_rms_over_element_and_spectrum():
+def test_per_frequency_element_mean_velocity_is_sqrt2_times_the_rms_over_element_and_spectrum(
+        incident):
     """``U = sqrt(2) sigma_u``, ``sigma_u^2`` the variance of the orbital velocity averaged over
     the upright element (0.2-1.2 m) and summed over the spectrum: written out with quad."""
     from scipy.integrate import quad
@@ -231,7 +226,7 @@ def test_per_frequency_element_mean_velocity_is_sqrt2_times_the_rms_over_element
     waves = jonswap_spectrum(frequency_grid(0.1, 1.0, 12), 0.5, 5.0)
     plan = make_plan(Bathymetry([0, 80], [DEPTH, DEPTH]), waves, [comp], dx=0.5,
                      vegetation_options=VegetationOptions(blade_velocity="element-mean"))
-    E, nodes = _incident(plan)
+    E, nodes = incident(plan)
     U, period, per_frequency = velocities(plan.components[0], E, plan, nodes[:1])
     sigma = 2 * np.pi * plan.freq
     k = np.asarray(wavenumber(sigma, DEPTH))
@@ -245,7 +240,7 @@ def test_per_frequency_element_mean_velocity_is_sqrt2_times_the_rms_over_element
 
 
 @pytest.mark.parametrize("section", ["flat", "cylinder"])
-def test_in_canopy_ratio_of_a_flexible_element_takes_its_sections_law(section):
+def test_in_canopy_ratio_of_a_flexible_element_takes_its_sections_law(section, incident):
     """alpha_w (Lowe et al. 2005) of an element without a constant C_D: the free-stream KC at
     its top, Graham's C_D for a blade or the cylinder law (with Re) for a stem, and the solid
     area b d or pi b^2 / 4; the inputs written out here."""
@@ -257,7 +252,7 @@ def test_in_canopy_ratio_of_a_flexible_element_takes_its_sections_law(section):
                                thickness=d, youngs_modulus=1e9, material_density=900,
                                drag="effective-length", cross_section=section)
     plan = scene(VegetationOptions(in_canopy_flow="lowe2005"), [comp])
-    E, nodes = _incident(plan)
+    E, nodes = incident(plan)
     alpha = in_canopy_ratio(plan.components[0], E, plan, nodes[:1])
     H = math.sqrt(8.0 * plan.waves.variance)
     U = float(orbital_velocity_amplitude(H, T, DEPTH, 0.6))
