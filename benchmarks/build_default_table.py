@@ -1,11 +1,12 @@
 """Build the effective-length table shipped in blade/data/default_table.nc and report its build time.
 
     python benchmarks/build_default_table.py [--workers 2] [--out blade/data/default_table.nc]
-                                             [--control-above-CaL 1e3]
+                                             [--control-above-CaL X|none]
 
 The axes and fixed inputs are blade.tables.TableSpec's defaults (documented in docs/tables.md).
 ``--control-above-CaL X`` solves the entries with Ca L > X with the solver's accuracy controls
-(TableSpec.control_above_CaL: the table without the large-Ca L tail, docs/tables.md).
+(TableSpec.control_above_CaL: the table without the large-Ca L tail, docs/tables.md), ``none``
+every entry at the fixed settings; the default is the shipped table's.
 An interrupted run resumes from <out>.partial/ (with the same options).
 """
 import argparse
@@ -18,8 +19,9 @@ from blade.tables import TableSpec, build, info
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--workers", type=int, default=None)
-    ap.add_argument("--control-above-CaL", type=float, default=None,
-                    help="accuracy controls for the entries above this Ca L (default: none)")
+    ap.add_argument("--control-above-CaL", type=_threshold, default=TableSpec.control_above_CaL,
+                    help="accuracy controls for the entries above this Ca L, or 'none' "
+                         f"(default: {TableSpec.control_above_CaL}, the shipped table's)")
     ap.add_argument("--out", default=str(Path(__file__).resolve().parents[1] / "blade" / "data" / "default_table.nc"))
     args = ap.parse_args()
     spec = TableSpec(control_above_CaL=args.control_above_CaL)
@@ -29,6 +31,10 @@ def main():
     print(info(ds))
     print(f"build time: {dt:.1f} s for {ds.le_rms.size} points ({dt / ds.le_rms.size * 1e3:.1f} ms/point wall)")
     print(f"failed points (filled from the solved points around them): {int(ds.filled.sum())}")
+
+
+def _threshold(text):
+    return None if text.strip().lower() == "none" else float(text)
 
 
 if __name__ == "__main__":  # the spawned workers re-import this file

@@ -231,6 +231,10 @@ def _add_table(sub):
     b.add_argument("--rho-ratio", type=float, default=0.9)
     b.add_argument("--n", type=positive_int, default=48)
     b.add_argument("--steps-per-period", type=positive_int, default=80)
+    b.add_argument("--control-above-CaL", type=_control_threshold, default=_SHIPPED,
+                   metavar="X|none",
+                   help="solve the entries with Ca L > X with the solver's accuracy controls "
+                        "(default: the shipped table's; 'none': fixed settings everywhere)")
     b.add_argument("--workers", type=positive_int, default=None)
     b.add_argument("--scheduler", default=None, help="dask.distributed scheduler address")
     b.add_argument("-o", "--output", required=True)
@@ -243,6 +247,21 @@ def _add_table(sub):
     pl.add_argument("-o", "--output", required=True)
     pl.add_argument("--kind", default="rms", choices=["rms", "max", "dissipation"])
     pl.set_defaults(func=_cmd_table_plot)
+
+
+_SHIPPED = object()   # not a string: argparse would convert a string default
+
+
+def _control_threshold(text):
+    if text.strip().lower() == "none":
+        return None
+    try:
+        v = float(text)
+    except ValueError:
+        v = float("nan")
+    if not v > 0 or v == float("inf"):
+        raise argparse.ArgumentTypeError(f"{text!r}: a positive Ca L, or 'none'")
+    return v
 
 
 def _cmd_table_build(a):
@@ -265,8 +284,9 @@ def _cmd_table_build(a):
         if ax == "KC":  # keep nodes on the kinks of the coefficient laws inside the range
             vals = np.union1d(vals, [k for k in kc_kinks() if lo < k < hi])
         axes[ax] = list(vals)
+    control = {} if a.control_above_CaL is _SHIPPED else {"control_above_CaL": a.control_above_CaL}
     spec = TableSpec(**axes, S=a.S, rho_ratio=a.rho_ratio, n=a.n,
-                     steps_per_period=a.steps_per_period)
+                     steps_per_period=a.steps_per_period, **control)
     from .console import check_output_paths
     check_output_paths({"-o": a.output})
     ds = build(a.output, spec, workers=a.workers, scheduler=a.scheduler)

@@ -197,10 +197,33 @@ def test_cli_table_build_custom_axes_keep_the_kc_kinks(tmp_path, capsys):
     assert "--KC-min 50 / --KC-max 10" in capsys.readouterr().err
 
 
+def test_table_build_cli_sets_the_control_threshold(tmp_path):
+    """`blade table build --control-above-CaL X` builds the spec with that threshold (its
+    fingerprint and attribute), `none` means the fixed settings everywhere, the default is the
+    shipped table's, and a non-positive value is refused by name."""
+    from blade.cli import build_parser, main
+    out = tmp_path / "t.nc"
+    grid = ["--Ca-min", "0.1", "--Ca-max", "10", "--Ca-points", "2", "--B-min", "1", "--B-max",
+            "10", "--B-points", "2", "--L-min", "1", "--L-max", "3", "--L-points", "2",
+            "--KC-min", "10", "--KC-max", "20", "--KC-points", "2"]
+    assert main(["table", "build", *grid, "--control-above-CaL", "5", "--workers", "1", "-o",
+                 str(out)]) == 0
+    ds = T.open_table(out)
+    spec = T.TableSpec(Ca=[0.1, 10.0], B=[1.0, 10.0], L=[1.0, 3.0],
+                       KC=list(ds.KC.values), control_above_CaL=5.0)
+    assert ds.attrs["control_above_CaL"] == 5.0 and ds.attrs["fingerprint"] == spec.fingerprint()
+    parse = build_parser().parse_args
+    assert parse(["table", "build", "-o", "x.nc", "--control-above-CaL", "none"]).control_above_CaL is None
+    with pytest.raises(SystemExit):
+        parse(["table", "build", "-o", "x.nc", "--control-above-CaL", "0"])
+    assert T.TableSpec().control_above_CaL == T.default().attrs.get("control_above_CaL")
+
+
 def test_shipped_table_is_reproducible_by_its_build_command():
     """The shipped table is what `benchmarks/build_default_table.py` (TableSpec defaults) builds
-    with the current solver: same fingerprint (axes, fixed inputs, SOLVER_VERSION), and grid
-    points re-solved now give the stored values. A change to the solver's answers without a
+    with the current solver: same fingerprint (axes, fixed inputs, control threshold,
+    SOLVER_VERSION), and grid points re-solved now (at the fixed settings and with the controls)
+    give the stored values. A change to the solver's answers without a
     rebuild (or a version bump) fails here."""
     import dataclasses
     ds = T.default()
@@ -267,7 +290,7 @@ def test_control_above_CaL_solves_exactly_the_entries_above_it_with_the_controls
     threshold cannot be resumed into this one)."""
     from blade.solver.options import DEFAULT_MAX_CYCLES, MAX_REFINEMENTS
 
-    fixed = T.TableSpec()
+    fixed = T.TableSpec(control_above_CaL=None)
     ctl = T.TableSpec(control_above_CaL=1e3)
     assert fixed.fingerprint() != ctl.fingerprint() != T.TableSpec(control_above_CaL=1e4).fingerprint()
     for Ca, L in [(1e2, 10.0), (250.0, 4.0), (1e3, 1.0)]:      # Ca L = 1e3 (at the limit) and below
