@@ -2,12 +2,14 @@
 discretisation), at random points inside the seagrass field ranges.
 
     python benchmarks/table_vs_converged.py [--points 40] [--seed 3] [--n 128] [--steps 960]
-                                            [--table PATH] [--references FILE]
+                                            [--table PATH ...] [--references FILE]
+                                            [--figure PNG]
 
 The table's own check (table_accuracy.py) compares against direct solves at the table's coarse
 settings, which measures interpolation only; this script compares against a fine reference
 (default n = 128, 960 steps per period), which is what a user's answer is worth.
-`--table` scores another table file (e.g. a candidate build) instead of the shipped one;
+`--table` scores other table files (e.g. a candidate build and the previous table, side by
+side) instead of the shipped one; `--figure` plots their errors against Ca L;
 `--references FILE` keeps the reference solves in an .npz keyed by the points, the reference
 settings and the solver version, so that scoring a second table costs no solves.
 Field ranges (Luhar & Nepf 2016, section 3.2): Ca 10-1.6e5 (capped at the table's 1e5),
@@ -26,33 +28,95 @@ def main(argv=None):
     ap.add_argument("--seed", type=int, default=3)
     ap.add_argument("--n", type=int, default=128)
     ap.add_argument("--steps", type=int, default=960)
-    ap.add_argument("--table", help="table file to score (default: the shipped table)")
+    ap.add_argument("--table", action="append",
+                    help="table file to score (repeatable; default: the shipped table)")
     ap.add_argument("--references", help=".npz file caching the reference solves")
+    ap.add_argument("--figure", help="PNG: each table's error against Ca L")
+    ap.add_argument("--split", action="store_true",
+                    help="also solve each point at each table's own settings, to split its error "
+                         "into interpolation (table vs that solve) and discretisation (that "
+                         "solve vs the reference); kept beside --references")
     a = ap.parse_args(argv)
     import blade
-    from blade.solver import SolverError
     from blade.tables import default, open_table
-    ds = open_table(a.table) if a.table else default()
+    tables = [(path, open_table(path)) for path in a.table] if a.table else [("shipped", default())]
     rng = np.random.default_rng(a.seed)
     box = {"Ca": (10, 1e5), "B": (1, 170), "KC": (6, 1000), "L": (0.2, 70)}
     pts = {k: np.exp(rng.uniform(np.log(lo), np.log(hi), a.points)) for k, (lo, hi) in box.items()}
-    est, flag = blade.effective_length(Ca=pts["Ca"], B=pts["B"], L=pts["L"], KC=pts["KC"],
-                                       table=ds, warn=False, return_extrapolated=True)
+    S, rho_ratio = (tables[0][1].attrs[k] for k in ("S", "rho_ratio"))
+    if any((ds.attrs["S"], ds.attrs["rho_ratio"]) != (S, rho_ratio) for _, ds in tables):
+        raise SystemExit("the tables differ in S or rho_ratio: score them against separate references")
     t0 = time.perf_counter()
-    ref = _references(a, pts, ds.attrs["S"], ds.attrs["rho_ratio"])
-    failed = int(np.isnan(ref).sum())
+    ref = _references(a, pts, S, rho_ratio)
     ok = ~np.isnan(ref)
-    errs = np.abs(est[ok] / ref[ok] - 1)
-    errs_clean = np.abs(est[ok & ~flag] / ref[ok & ~flag] - 1)
-    e, c = errs, errs_clean
-    print(f"table {a.table or 'shipped'} ({ds.attrs.get('fingerprint', '?')})")
-    print(f"{a.points} field points, reference n={a.n}, {a.steps} steps/period: {failed} reference "
-          f"solves failed, {time.perf_counter() - t0:.0f} s")
-    print(f"all ({e.size}): median {np.median(e) * 100:.2f} %, 95th pct {np.percentile(e, 95) * 100:.1f} %, "
-          f"max {e.max() * 100:.1f} %")
-    if c.size:
-        print(f"not flagged ({c.size}): median {np.median(c) * 100:.2f} %, 95th pct "
-              f"{np.percentile(c, 95) * 100:.1f} %, max {c.max() * 100:.1f} %")
+    print(f"{a.points} field points (seed {a.seed}), reference n={a.n}, {a.steps} steps/period: "
+          f"{int((~ok).sum())} reference solves failed, {time.perf_counter() - t0:.0f} s")
+    scored = []
+    for name, ds in tables:
+        est, flag = blade.effective_length(Ca=pts["Ca"], B=pts["B"], L=pts["L"], KC=pts["KC"],
+                                           table=ds, warn=False, return_extrapolated=True)
+        e = np.abs(est[ok] / ref[ok] - 1)
+        c = np.abs(est[ok & ~flag] / ref[ok & ~flag] - 1)
+        print(f"table {name} ({ds.attrs.get('fingerprint', '?')}, control above Ca L = "
+              f"{ds.attrs.get('control_above_CaL', 'none')})")
+        print(f"  all ({e.size}): median {np.median(e) * 100:.2f} %, 95th pct "
+              f"{np.percentile(e, 95) * 100:.2f} %, max {e.max() * 100:.1f} %, "
+              f"{int(np.sum(e > 0.02))} above 2 %")
+        if c.size < e.size:
+            print(f"  not flagged ({c.size}): median {np.median(c) * 100:.2f} %, 95th pct "
+                  f"{np.percentile(c, 95) * 100:.2f} %, max {c.max() * 100:.1f} %")
+        if a.split:
+            own = _own_settings(a, pts, ds)
+            both = ok & ~np.isnan(own)
+            for what, x in (("interpolation (table / solve at its settings)", est[both] / own[both]),
+                            ("discretisation (solve at its settings / reference)",
+                             own[both] / ref[both])):
+                x = np.abs(x - 1)
+                print(f"  {what}: median {np.median(x) * 100:.2f} %, 95th pct "
+                      f"{np.percentile(x, 95) * 100:.2f} %, max {x.max() * 100:.1f} %")
+        scored.append((name, ds, e))
+    if a.figure:
+        _figure(a, pts, ok, scored)
+
+
+def _figure(a, pts, ok, scored):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    CaL = (pts["Ca"] * pts["L"])[ok]
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    for (name, ds, e), m in zip(scored, "os^v"):
+        lab = (f"{name}: controls above Ca L = {ds.attrs['control_above_CaL']:g}"
+               if "control_above_CaL" in ds.attrs else f"{name}: fixed settings")
+        ax.loglog(CaL, 100 * e + 1e-3, m, mfc="none",
+                  label=f"{lab} (p95 {np.percentile(e, 95) * 100:.2f} %)")
+    ax.axhline(2, color="k", lw=0.8, ls="--")
+    ax.set(xlabel="Ca L", ylabel="|table / converged solve - 1|  [%]",
+           title=f"{ok.sum()} random seagrass field points (seed {a.seed})")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(a.figure, dpi=120)
+    print(f"wrote {a.figure}")
+
+
+def _own_settings(a, pts, ds):
+    """l_e/l solved at the table's own settings at every point (NaN where it failed), cached
+    beside the references by the table's fingerprint."""
+    from blade.tables.direct import solve_point
+    cache = (a.references[:-4] if a.references and a.references.endswith(".npz") else a.references)
+    cache = f"{cache}_own_{ds.attrs['fingerprint']}.npz" if cache else None
+    if cache:
+        try:
+            with np.load(cache) as f:
+                if all(np.array_equal(f[k], v) for k, v in pts.items()):
+                    return f["le"]
+        except FileNotFoundError:
+            pass
+    le = np.array([solve_point(Ca=pts["Ca"][i], B=pts["B"][i], KC=pts["KC"][i], L=pts["L"][i],
+                               spec=dict(ds.attrs))[2] for i in range(a.points)])
+    if cache:
+        np.savez(cache, le=le, **pts)
+    return le
 
 
 def _references(a, pts, S, rho_ratio):
