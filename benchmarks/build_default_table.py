@@ -1,13 +1,14 @@
 """Build the effective-length table shipped in blade/data/default_table.nc and report its build time.
 
     python benchmarks/build_default_table.py [--workers 2] [--out blade/data/default_table.nc]
-                                             [--control-above-CaL X|none]
+                                             [--control-above-CaL X|none] [--reuse TABLE.nc]
 
 The axes and fixed inputs are blade.tables.TableSpec's defaults (documented in docs/tables.md).
 ``--control-above-CaL X`` solves the entries with Ca L > X with the solver's accuracy controls
 (TableSpec.control_above_CaL: the table without the large-Ca L tail, docs/tables.md), ``none``
 every entry at the fixed settings; the default is the shipped table's.
-An interrupted run resumes from <out>.partial/ (with the same options).
+An interrupted run resumes from <out>.partial/ (with the same options). ``--reuse`` copies the
+entries of a table built with the same settings instead of solving them (blade.tables.build).
 """
 import argparse
 import time
@@ -22,11 +23,13 @@ def main():
     ap.add_argument("--control-above-CaL", type=_threshold, default=TableSpec.control_above_CaL,
                     help="accuracy controls for the entries above this Ca L, or 'none' "
                          f"(default: {TableSpec.control_above_CaL}, the shipped table's)")
+    ap.add_argument("--reuse", action="append", default=[],
+                    help="table built with the same settings whose entries are copied")
     ap.add_argument("--out", default=str(Path(__file__).resolve().parents[1] / "blade" / "data" / "default_table.nc"))
     args = ap.parse_args()
     spec = TableSpec(control_above_CaL=args.control_above_CaL)
     t0 = time.perf_counter()
-    ds = build(args.out, spec, workers=args.workers)
+    ds = build(args.out, spec, workers=args.workers, reuse=args.reuse)
     dt = time.perf_counter() - t0
     print(info(ds))
     print(f"build time: {dt:.1f} s for {ds.le_rms.size} points ({dt / ds.le_rms.size * 1e3:.1f} ms/point wall)")

@@ -235,6 +235,9 @@ def _add_table(sub):
                    metavar="X|none",
                    help="solve the entries with Ca L > X with the solver's accuracy controls "
                         "(default: the shipped table's; 'none': fixed settings everywhere)")
+    b.add_argument("--reuse", action="append", default=[], metavar="TABLE.nc",
+                   help="copy the entries of this table (built with the same settings) wherever "
+                        "its nodes are nodes of this build, instead of solving them (repeatable)")
     b.add_argument("--workers", type=positive_int, default=None)
     b.add_argument("--scheduler", default=None, help="dask.distributed scheduler address")
     b.add_argument("-o", "--output", required=True)
@@ -288,8 +291,13 @@ def _cmd_table_build(a):
     spec = TableSpec(**axes, S=a.S, rho_ratio=a.rho_ratio, n=a.n,
                      steps_per_period=a.steps_per_period, **control)
     from .console import check_output_paths
-    check_output_paths({"-o": a.output})
-    ds = build(a.output, spec, workers=a.workers, scheduler=a.scheduler)
+    check_output_paths({"-o": a.output}, {f"--reuse {p}": p for p in a.reuse})
+    try:
+        ds = build(a.output, spec, workers=a.workers, scheduler=a.scheduler, reuse=a.reuse)
+    except ValueError as exc:
+        if "table to reuse" not in str(exc):
+            raise
+        raise UsageError(str(exc)) from exc
     print(info(ds))
     return 0
 

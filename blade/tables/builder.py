@@ -90,7 +90,7 @@ class _PartialStore:
 
 
 def build(out_path, spec: TableSpec | None = None, *, workers=None, scheduler=None,
-          progress=True, max_chunks=None):
+          progress=True, max_chunks=None, reuse=()):
     """Build a table and write it to ``out_path`` (netCDF), resuming any partial build.
 
     Parameters
@@ -109,6 +109,12 @@ def build(out_path, spec: TableSpec | None = None, *, workers=None, scheduler=No
         Show a tqdm progress bar with an ETA.
     max_chunks : int, optional
         Stop after this many new chunks (leaves a resumable partial build; for tests).
+    reuse : sequence of xarray.Dataset or path-like
+        Built tables whose entries are copied instead of solved wherever their nodes are nodes
+        of this build (e.g. a finer or wider grid around an existing table). A table is used
+        only if it was built with exactly this build's settings (same fingerprint for its own
+        axes: fixed inputs, resolution, controls, solver version); otherwise ``ValueError``
+        names the settings that differ. Entries where it failed are copied as failed.
 
     Returns
     -------
@@ -122,23 +128,33 @@ def build(out_path, spec: TableSpec | None = None, *, workers=None, scheduler=No
     out_path.parent.mkdir(parents=True, exist_ok=True)
     pts = spec.points()
     nchunks = math.ceil(len(pts) / spec.chunk)
+    copied, copied_vals = reused_entries(spec, reuse)   # before anything is written
     store = _PartialStore(out_path, spec)
     store.open()
     done = store.load(nchunks)
-    todo = [c for c in range(nchunks) if c not in done]
     sd = asdict(spec)
-    tasks = [(c, np.arange(c * spec.chunk, min((c + 1) * spec.chunk, len(pts))), None, sd)
-             for c in todo]
-    tasks = [(c, idx, pts[idx], sd) for c, idx, _, _ in tasks]
+    tasks = []
+    for c in range(nchunks):
+        if c in done:
+            continue
+        idx = np.arange(c * spec.chunk, min((c + 1) * spec.chunk, len(pts)))
+        if copied[idx].all():   # nothing to solve: store the copies as a finished chunk
+            store.save(c, idx, copied_vals[idx])
+            done[c] = (idx, copied_vals[idx])
+        else:
+            tasks.append((c, idx[~copied[idx]], pts[idx[~copied[idx]]], sd))
     if max_chunks is not None:
         tasks = tasks[:max_chunks]
     bar = tqdm(total=len(pts), initial=sum(len(v[0]) for v in done.values()),
                disable=not progress, unit="pt", desc="l_e table", smoothing=0.05)
     try:
         for cid, idx, vals in parallel_map(solve_chunk, tasks, workers, scheduler):
-            store.save(cid, idx, vals)
-            done[cid] = (idx, vals)
-            bar.update(len(idx))
+            full = np.arange(cid * spec.chunk, min((cid + 1) * spec.chunk, len(pts)))
+            merged = copied_vals[full].copy()
+            merged[np.searchsorted(full, idx)] = vals
+            store.save(cid, full, merged)
+            done[cid] = (full, merged)
+            bar.update(len(full))
     finally:
         bar.close()
     if len(done) < nchunks:
@@ -147,6 +163,75 @@ def build(out_path, spec: TableSpec | None = None, *, workers=None, scheduler=No
     write_table(ds, out_path)
     store.remove()
     return ds
+
+
+def reused_entries(spec: TableSpec, tables):
+    """Entries of ``spec``'s grid copied from built ``tables`` (see :func:`build`, ``reuse``):
+    a boolean mask over ``spec.points()`` and the (npoints, 6) values in the layout of
+    :func:`solve_chunk` (NaN where not copied; the refinement count is not stored in a table,
+    so it is NaN)."""
+    import dataclasses
+    from ..solver import SOLVER_VERSION
+    from .store import open_table
+    npts = int(np.prod(spec.shape))
+    mask = np.zeros(npts, dtype=bool)
+    vals = np.full((npts, 6), np.nan)
+    for table in tables:
+        ds = open_table(table) if isinstance(table, (str, Path)) else table
+        axes = {c: [float(v) for v in ds[c].values] for c in ("Ca", "B", "L", "KC")}
+        own = dataclasses.replace(spec, **axes)
+        if own.fingerprint() != ds.attrs.get("fingerprint"):
+            differ = [f"{k} = {_plain(ds.attrs[k])!r} there, {getattr(spec, k)!r} here"
+                      for k in ("S", "rho_ratio", "CF", "n", "steps_per_period", "tol",
+                                "max_cycles", "accuracy_control", "max_refinements",
+                                "added_mass", "control_above_CaL")
+                      if k in ds.attrs and hasattr(spec, k) and not _same(ds.attrs[k],
+                                                                          getattr(spec, k))]
+            if "control_above_CaL" not in ds.attrs and spec.control_above_CaL is not None:
+                differ.append(f"control_above_CaL = None there, {spec.control_above_CaL!r} here")
+            if ds.attrs.get("solver_version") != SOLVER_VERSION:
+                differ.append(f"solver_version = {ds.attrs.get('solver_version')!r} there, "
+                              f"{SOLVER_VERSION!r} here")
+            raise ValueError(
+                f"table to reuse ({table if isinstance(table, (str, Path)) else 'dataset'}) was "
+                f"built with other settings ({'; '.join(differ) or 'fingerprint differs'}): its "
+                "entries would not be this build's; build without it, or with its settings")
+        # node positions of this grid in the table's axes (-1: not a node there)
+        where = []
+        for c in ("Ca", "B", "L", "KC"):
+            old = np.asarray(axes[c])
+            new = np.asarray(getattr(spec, c))
+            # the nearest node either side: axes equal to 12 digits (as the fingerprint
+            # compares them) may differ in the last bits
+            j = np.clip(np.searchsorted(old, new), 1, max(old.size - 1, 1))
+            j = np.where(np.abs(old[j - 1] - new) <= np.abs(old[j] - new), j - 1, j)
+            hit = np.isclose(old[j], new, rtol=1e-11, atol=0.0)
+            where.append(np.where(hit, j, -1))
+        g = np.meshgrid(*where, indexing="ij")
+        hit = np.all([a >= 0 for a in g], axis=0).ravel() & ~mask
+        if not hit.any():
+            continue
+        old_idx = tuple(a.ravel()[hit] for a in g)
+        dims = ("Ca", "B", "L", "KC")
+        status = ds["status"].transpose(*dims).values[old_idx].astype(float)
+        for i, var in enumerate(VARIABLES):
+            v = ds[var].transpose(*dims).values[old_idx]
+            vals[hit, i] = np.where(status == 2, np.nan, v)  # failed there: failed here
+        vals[hit, 4] = status
+        mask |= hit
+    return mask, vals
+
+
+def _plain(v):
+    """A netCDF attribute as the Python value it was written from (np.float64(5.0) -> 5.0)."""
+    return v.item() if isinstance(v, np.generic) else v
+
+
+def _same(a, b):
+    try:
+        return float(a) == float(b)
+    except (TypeError, ValueError):
+        return str(a) == str(b)
 
 
 def _assemble(spec: TableSpec, pts, done):

@@ -37,6 +37,30 @@ def test_resume_computes_only_missing_points_and_matches_a_fresh_build(tmp_path,
     assert reopened.attrs["S"] == spec.S and reopened.attrs["fingerprint"] == spec.fingerprint()
 
 
+def test_build_reuses_the_entries_of_a_table_built_with_the_same_settings(tmp_path, monkeypatch):
+    """`build(..., reuse=[table])` on a grid with one more Ca node solves only the new node's
+    entries and copies the others exactly; a table built with other settings is refused,
+    naming the setting, before anything is written."""
+    from blade.tables import builder as build_module
+    old = T.build(tmp_path / "old.nc", T.TableSpec(**SMALL), workers=1, progress=False)
+    finer = T.TableSpec(**{**SMALL, "Ca": [0.1, 1.0, 3.0, 100.0]})
+    solved = []
+    real = build_module.solve_chunk
+    monkeypatch.setattr(build_module, "solve_chunk",
+                        lambda args: solved.append(len(args[1])) or real(args))
+    new = T.build(tmp_path / "new.nc", finer, workers=1, progress=False,
+                  reuse=[tmp_path / "old.nc"])
+    assert sum(solved) == np.prod(finer.shape) // 4          # the Ca = 1 plane only
+    for var in T.VARIABLES + ("status",):
+        np.testing.assert_array_equal(new[var].sel(Ca=[0.1, 3.0, 100.0]).values, old[var].values)
+    assert np.all(np.isfinite(new.le_rms.sel(Ca=1.0).values))
+    assert new.attrs["fingerprint"] == finer.fingerprint()
+    other = T.TableSpec(**{**SMALL, "S": 0.05})
+    with pytest.raises(ValueError, match="S = 0.03 there, 0.05 here"):
+        T.build(tmp_path / "other.nc", other, workers=1, progress=False, reuse=[old])
+    assert not (tmp_path / "other.nc.partial").exists() and not (tmp_path / "other.nc").exists()
+
+
 def test_mismatched_partial_build_is_reported(tmp_path):
     out = tmp_path / "t.nc"
     T.build(out, T.TableSpec(**SMALL), workers=1, progress=False, max_chunks=1)
@@ -197,7 +221,7 @@ def test_cli_table_build_custom_axes_keep_the_kc_kinks(tmp_path, capsys):
     assert "--KC-min 50 / --KC-max 10" in capsys.readouterr().err
 
 
-def test_table_build_cli_sets_the_control_threshold(tmp_path):
+def test_table_build_cli_sets_the_control_threshold(tmp_path, capsys):
     """`blade table build --control-above-CaL X` builds the spec with that threshold (its
     fingerprint and attribute), `none` means the fixed settings everywhere, the default is the
     shipped table's, and a non-positive value is refused by name."""
@@ -212,6 +236,11 @@ def test_table_build_cli_sets_the_control_threshold(tmp_path):
     spec = T.TableSpec(Ca=[0.1, 10.0], B=[1.0, 10.0], L=[1.0, 3.0],
                        KC=list(ds.KC.values), control_above_CaL=5.0)
     assert ds.attrs["control_above_CaL"] == 5.0 and ds.attrs["fingerprint"] == spec.fingerprint()
+    # its entries cannot seed a build with another threshold: refused by name, nothing written
+    assert main(["table", "build", *grid, "--control-above-CaL", "none", "--reuse", str(out),
+                 "-o", str(tmp_path / "u.nc")]) == 2
+    assert "control_above_CaL = 5.0 there, None here" in capsys.readouterr().err
+    assert not list(tmp_path.glob("u.nc*"))
     parse = build_parser().parse_args
     assert parse(["table", "build", "-o", "x.nc", "--control-above-CaL", "none"]).control_above_CaL is None
     with pytest.raises(SystemExit):
