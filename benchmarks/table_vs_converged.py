@@ -37,6 +37,8 @@ def main(argv=None):
                          "into interpolation (table vs that solve) and discretisation (that "
                          "solve vs the reference); kept beside --references")
     a = ap.parse_args(argv)
+    if a.references and not a.references.endswith(".npz"):
+        ap.error(f"--references {a.references}: the cache is an .npz file; name it *.npz")
     import blade
     from blade.tables import default, open_table
     tables = [(path, open_table(path)) for path in a.table] if a.table else [("shipped", default())]
@@ -103,8 +105,7 @@ def _own_settings(a, pts, ds):
     """l_e/l solved at the table's own settings at every point (NaN where it failed), cached
     beside the references by the table's fingerprint."""
     from blade.tables.direct import solve_point
-    cache = (a.references[:-4] if a.references and a.references.endswith(".npz") else a.references)
-    cache = f"{cache}_own_{ds.attrs['fingerprint']}.npz" if cache else None
+    cache = f"{a.references[:-4]}_own_{ds.attrs['fingerprint']}.npz" if a.references else None
     if cache:
         try:
             with np.load(cache) as f:
