@@ -14,6 +14,7 @@ import argparse
 import time
 from pathlib import Path
 
+from blade.cli import _control_threshold as _threshold   # "none" or a positive Ca L
 from blade.tables import TableSpec, build, info
 
 
@@ -34,10 +35,6 @@ def main():
     print(info(ds))
     print(f"build time: {dt:.1f} s for {ds.le_rms.size} points ({dt / ds.le_rms.size * 1e3:.1f} ms/point wall)")
     print(f"failed points (filled from the solved points around them): {int(ds.filled.sum())}")
-
-
-def _threshold(text):
-    return None if text.strip().lower() == "none" else float(text)
 
 
 if __name__ == "__main__":  # the spawned workers re-import this file
