@@ -1,7 +1,7 @@
 """Build the effective-length table shipped in blade/data/default_table.nc and report its build time.
 
-    python benchmarks/build_default_table.py [--workers 2] [--out blade/data/default_table.nc]
-                                             [--control-above-CaL X|none] [--reuse TABLE.nc]
+    python benchmarks/build_default_table.py [--workers 2] [--out FILE.nc]
+                                             [--control-above-CaL X|none] [--reuse TABLE.nc]...
 
 The axes and fixed inputs are blade.tables.TableSpec's defaults (documented in docs/tables.md).
 ``--control-above-CaL X`` solves the entries with Ca L > X with the solver's accuracy controls
@@ -26,9 +26,15 @@ def main():
                          f"(default: {TableSpec.control_above_CaL}, the shipped table's)")
     ap.add_argument("--reuse", action="append", default=[],
                     help="table built with the same settings whose entries are copied")
-    ap.add_argument("--out", default=str(Path(__file__).resolve().parents[1] / "blade" / "data" / "default_table.nc"))
+    ap.add_argument("--out", help="output file (default: blade/data/default_table.nc, only for "
+                                  "the shipped table's settings)")
     args = ap.parse_args()
     spec = TableSpec(control_above_CaL=args.control_above_CaL)
+    if args.out is None:
+        if spec != TableSpec():
+            ap.error("--control-above-CaL differs from the shipped table's: give --out, so that "
+                     "blade/data/default_table.nc is not overwritten by another table")
+        args.out = str(Path(__file__).resolve().parents[1] / "blade" / "data" / "default_table.nc")
     t0 = time.perf_counter()
     ds = build(args.out, spec, workers=args.workers, reuse=args.reuse)
     dt = time.perf_counter() - t0

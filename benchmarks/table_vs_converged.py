@@ -2,8 +2,8 @@
 discretisation), at random points inside the seagrass field ranges.
 
     python benchmarks/table_vs_converged.py [--points 40] [--seed 3] [--n 128] [--steps 960]
-                                            [--table PATH ...] [--references FILE]
-                                            [--figure PNG]
+                                            [--table PATH]... [--references FILE.npz]
+                                            [--split] [--figure PNG]
 
 The table's own check (table_accuracy.py) compares against direct solves at the table's coarse
 settings, which measures interpolation only; this script compares against a fine reference
@@ -11,11 +11,14 @@ settings, which measures interpolation only; this script compares against a fine
 `--table` scores other table files (e.g. a candidate build and the previous table, side by
 side) instead of the shipped one; `--figure` plots their errors against Ca L;
 `--references FILE` keeps the reference solves in an .npz keyed by the points, the reference
-settings and the solver version, so that scoring a second table costs no solves.
+settings and the solver version, so that scoring a second table costs no solves; `--split`
+also solves each point at each table's own settings (cached beside `--references`) and splits
+the error into interpolation and discretisation.
 Field ranges (Luhar & Nepf 2016, section 3.2): Ca 10-1.6e5 (capped at the table's 1e5),
 B 1-170, KC 6-1000, L 0.2-70.
 """
 import argparse
+import itertools
 import time
 import warnings
 
@@ -61,18 +64,22 @@ def main(argv=None):
         c = np.abs(est[ok & ~flag] / ref[ok & ~flag] - 1)
         print(f"table {name} ({ds.attrs.get('fingerprint', '?')}, control above Ca L = "
               f"{ds.attrs.get('control_above_CaL', 'none')})")
+        if e.size == 0:
+            print("  no reference solved: nothing to score")
+            continue
         print(f"  all ({e.size}): median {np.median(e) * 100:.2f} %, 95th pct "
               f"{np.percentile(e, 95) * 100:.2f} %, max {e.max() * 100:.1f} %, "
               f"{int(np.sum(e > 0.02))} above 2 %")
-        if c.size < e.size:
+        if 0 < c.size < e.size:
             print(f"  not flagged ({c.size}): median {np.median(c) * 100:.2f} %, 95th pct "
                   f"{np.percentile(c, 95) * 100:.2f} %, max {c.max() * 100:.1f} %")
         if a.split:
             own = _own_settings(a, pts, ds)
             both = ok & ~np.isnan(own)
-            for what, x in (("interpolation (table / solve at its settings)", est[both] / own[both]),
-                            ("discretisation (solve at its settings / reference)",
-                             own[both] / ref[both])):
+            for what, x in (() if not both.any() else
+                            (("interpolation (table / solve at its settings)", est[both] / own[both]),
+                             ("discretisation (solve at its settings / reference)",
+                              own[both] / ref[both]))):
                 x = np.abs(x - 1)
                 print(f"  {what}: median {np.median(x) * 100:.2f} %, 95th pct "
                       f"{np.percentile(x, 95) * 100:.2f} %, max {x.max() * 100:.1f} %")
@@ -87,7 +94,7 @@ def _figure(a, pts, ok, scored):
     import matplotlib.pyplot as plt
     CaL = (pts["Ca"] * pts["L"])[ok]
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
-    for (name, ds, e), m in zip(scored, "os^v"):
+    for (name, ds, e), m in zip(scored, itertools.cycle("os^vDx")):
         lab = (f"{name}: controls above Ca L = {ds.attrs['control_above_CaL']:g}"
                if "control_above_CaL" in ds.attrs else f"{name}: fixed settings")
         ax.loglog(CaL, 100 * e + 1e-3, m, mfc="none",
@@ -104,8 +111,11 @@ def _figure(a, pts, ok, scored):
 def _own_settings(a, pts, ds):
     """l_e/l solved at the table's own settings at every point (NaN where it failed), cached
     beside the references by the table's fingerprint."""
+    from blade.solver import SOLVER_VERSION
     from blade.tables.direct import solve_point
-    cache = f"{a.references[:-4]}_own_{ds.attrs['fingerprint']}.npz" if a.references else None
+    # the fingerprint holds the solver version the table was built with, not today's
+    cache = (f"{a.references[:-4]}_own_{ds.attrs['fingerprint']}_solver{SOLVER_VERSION}.npz"
+             if a.references else None)
     if cache:
         try:
             with np.load(cache) as f:
@@ -133,6 +143,7 @@ def _references(a, pts, S, rho_ratio):
                         and all(np.array_equal(f[k], v) for k, v in pts.items())):
                     print(f"references from {a.references}")
                     return f["le"]
+            print(f"{a.references} holds other points or settings: replacing it")
         except FileNotFoundError:
             pass
     le = np.full(a.points, np.nan)

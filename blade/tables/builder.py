@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import warnings
 from dataclasses import asdict
 from pathlib import Path
@@ -114,7 +115,8 @@ def build(out_path, spec: TableSpec | None = None, *, workers=None, scheduler=No
         of this build (e.g. a finer or wider grid around an existing table). A table is used
         only if it was built with exactly this build's settings (same fingerprint for its own
         axes: fixed inputs, resolution, controls, solver version); otherwise ``ValueError``
-        names the settings that differ. Entries where it failed are copied as failed.
+        names the settings that differ. Entries where it failed are copied as failed; where
+        tables overlap, the first one given wins.
 
     Returns
     -------
@@ -125,10 +127,10 @@ def build(out_path, spec: TableSpec | None = None, *, workers=None, scheduler=No
 
     spec = spec or TableSpec()
     out_path = Path(out_path)
+    copied, copied_vals = reused_entries(spec, reuse)   # before anything is written
     out_path.parent.mkdir(parents=True, exist_ok=True)
     pts = spec.points()
     nchunks = math.ceil(len(pts) / spec.chunk)
-    copied, copied_vals = reused_entries(spec, reuse)   # before anything is written
     store = _PartialStore(out_path, spec)
     store.open()
     done = store.load(nchunks)
@@ -177,24 +179,26 @@ def reused_entries(spec: TableSpec, tables):
     mask = np.zeros(npts, dtype=bool)
     vals = np.full((npts, 6), np.nan)
     for table in tables:
-        ds = open_table(table) if isinstance(table, (str, Path)) else table
+        is_path = isinstance(table, (str, os.PathLike))
+        ds = open_table(table) if is_path else table
         axes = {c: [float(v) for v in ds[c].values] for c in ("Ca", "B", "L", "KC")}
         own = dataclasses.replace(spec, **axes)
         if own.fingerprint() != ds.attrs.get("fingerprint"):
-            differ = [f"{k} = {_plain(ds.attrs[k])!r} there, {getattr(spec, k)!r} here"
-                      for k in ("S", "rho_ratio", "CF", "n", "steps_per_period", "tol",
+            # how each setting is written into a table's attributes
+            here = {**asdict(spec), "CM": "KC law" if spec.CM is None else spec.CM}
+            differ = [f"{k} = {_plain(ds.attrs[k])!r} there, {here[k]!r} here"
+                      for k in ("S", "rho_ratio", "CF", "CM", "n", "steps_per_period", "tol",
                                 "max_cycles", "accuracy_control", "max_refinements",
                                 "added_mass", "control_above_CaL")
-                      if k in ds.attrs and hasattr(spec, k) and not _same(ds.attrs[k],
-                                                                          getattr(spec, k))]
+                      if k in ds.attrs and not _same(ds.attrs[k], here[k])]
             if "control_above_CaL" not in ds.attrs and spec.control_above_CaL is not None:
                 differ.append(f"control_above_CaL = None there, {spec.control_above_CaL!r} here")
             if ds.attrs.get("solver_version") != SOLVER_VERSION:
                 differ.append(f"solver_version = {ds.attrs.get('solver_version')!r} there, "
                               f"{SOLVER_VERSION!r} here")
             raise ValueError(
-                f"table to reuse ({table if isinstance(table, (str, Path)) else 'dataset'}) was "
-                f"built with other settings ({'; '.join(differ) or 'fingerprint differs'}): its "
+                f"table to reuse ({table if is_path else 'dataset'}) was built with other "
+                f"settings ({'; '.join(differ) or 'fingerprint differs: the control limits'}): its "
                 "entries would not be this build's; build without it, or with its settings")
         # node positions of this grid in the table's axes (-1: not a node there)
         where = []

@@ -79,12 +79,20 @@ class TableSpec:
     #: there the fixed (n, steps_per_period) under-resolve the bending layer, ~ l (Ca L)^(-1/4)
     #: thick (benchmarks/table_resolution.py: 1e3 takes the field p95 from 12.7 % to 0.84 %,
     #: docs/tables.md); None: the fixed settings everywhere, as the shipped table is built (with
-    #: 1e3 its build takes about 2.5 h on 2 cores instead of 17 min, docs/tables.md)
+    #: 1e3 its build takes hours on 2 cores instead of 17 min, docs/tables.md "Build time"). The
+    #: comparison is ``Ca * L > X`` in floating point: node pairs whose product is X up to
+    #: rounding fall on either side (at 1e3, 2 of the 19 such pairs are controlled)
     control_above_CaL: float | None = None
     chunk: int = 256
 
     def __post_init__(self):
         from ..solver import ADDED_MASS_FORMS
+        if self.control_above_CaL is not None:
+            v = float(self.control_above_CaL)
+            if not 0 < v < float("inf"):
+                raise ValueError(f"table control_above_CaL = {self.control_above_CaL!r}: must "
+                                 "be a positive finite Ca L, or None (fixed settings everywhere)")
+            self.control_above_CaL = v   # 1000 and 1e3 are one build (one fingerprint)
         if self.added_mass not in ADDED_MASS_FORMS:
             raise ValueError(f"table added_mass = {self.added_mass!r}: must be one of "
                              f"{', '.join(map(repr, ADDED_MASS_FORMS))}")

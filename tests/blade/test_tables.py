@@ -59,6 +59,10 @@ def test_build_reuses_the_entries_of_a_table_built_with_the_same_settings(tmp_pa
     with pytest.raises(ValueError, match="S = 0.03 there, 0.05 here"):
         T.build(tmp_path / "other.nc", other, workers=1, progress=False, reuse=[old])
     assert not (tmp_path / "other.nc.partial").exists() and not (tmp_path / "other.nc").exists()
+    with pytest.raises(ValueError, match="CM = 'KC law' there, 2.0 here"):
+        T.build(tmp_path / "sub" / "cm.nc", T.TableSpec(**{**SMALL, "CM": 2.0}), workers=1,
+                progress=False, reuse=[old])
+    assert not (tmp_path / "sub").exists()
 
 
 def test_mismatched_partial_build_is_reported(tmp_path):
@@ -322,6 +326,10 @@ def test_control_above_CaL_solves_exactly_the_entries_above_it_with_the_controls
     fixed = T.TableSpec(control_above_CaL=None)
     ctl = T.TableSpec(control_above_CaL=1e3)
     assert fixed.fingerprint() != ctl.fingerprint() != T.TableSpec(control_above_CaL=1e4).fingerprint()
+    assert T.TableSpec(control_above_CaL=1000).fingerprint() == ctl.fingerprint()  # int or float
+    for bad in (0.0, -1e3, float("inf"), float("nan")):
+        with pytest.raises(ValueError, match="control_above_CaL"):
+            T.TableSpec(control_above_CaL=bad)
     for Ca, L in [(1e2, 10.0), (250.0, 4.0), (1e3, 1.0)]:      # Ca L = 1e3 (at the limit) and below
         assert ctl.solve_settings(Ca, L) == fixed.solve_settings(Ca, L)
         assert ctl.solve_settings(Ca, L)["accuracy_control"] is False
