@@ -4,7 +4,7 @@
                                              [--control-above-CaL X|none] [--reuse TABLE.nc]...
 
 The axes and fixed inputs are blade.tables.TableSpec's defaults (documented in docs/tables.md).
-``--control-above-CaL X`` solves the entries with Ca L > X with the solver's accuracy controls
+``--control-above-CaL X`` solves the entries with Ca L >= X with the solver's accuracy controls
 (TableSpec.control_above_CaL: the table without the large-Ca L tail, docs/tables.md), ``none``
 every entry at the fixed settings; the default is the shipped table's.
 An interrupted run resumes from <out>.partial/ (with the same options). ``--reuse`` copies the

@@ -233,7 +233,7 @@ def _add_table(sub):
     b.add_argument("--steps-per-period", type=positive_int, default=80)
     b.add_argument("--control-above-CaL", type=_control_threshold, default=_SHIPPED,
                    metavar="X|none",
-                   help="solve the entries with Ca L > X with the solver's accuracy controls "
+                   help="solve the entries with Ca L >= X with the solver's accuracy controls "
                         "(default: the shipped table's; 'none': fixed settings everywhere)")
     b.add_argument("--reuse", action="append", default=[], metavar="TABLE.nc",
                    help="copy the entries of this table (built with the same settings) wherever "

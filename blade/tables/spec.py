@@ -74,14 +74,14 @@ class TableSpec:
     max_refinements: int = 0
     #: form of the added-mass force (``blade.solve(added_mass=...)``)
     added_mass: str = "rate"
-    #: solve the entries with Ca L above this with the solver's accuracy controls (time step and
+    #: solve the entries with Ca L at or above this with the solver's accuracy controls (time step and
     #: grid refined where their error estimates ask, the single-solve cycle cap and refinements):
     #: there the fixed (n, steps_per_period) under-resolve the bending layer, ~ l (Ca L)^(-1/4)
     #: thick (benchmarks/table_resolution.py: 1e3 takes the field p95 from 12.7 % to 0.84 %,
     #: docs/tables.md); None: the fixed settings everywhere, as the shipped table is built (with
     #: 1e3 its build takes hours on 2 cores instead of 17 min, docs/tables.md "Build time"). The
-    #: comparison is ``Ca * L > X`` in floating point: node pairs whose product is X up to
-    #: rounding fall on either side (at 1e3, 2 of the 19 such pairs are controlled)
+    #: comparison is ``Ca L >= X (1 - 1e-9)``: node pairs whose product is X up to rounding get
+    #: the controls on any numpy (at 1e3 the fixed settings there are a median 1.1 % off them)
     control_above_CaL: float | None = None
     chunk: int = 256
 
@@ -133,6 +133,7 @@ class TableSpec:
             d.pop("control_above_CaL")  # likewise
         else:
             d["control_limits"] = control_limits()
+            d["control_rule"] = f"Ca L >= X (1 - {CONTROL_THRESHOLD_RTOL:g})"
         d["solver_version"] = SOLVER_VERSION
         return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
 
@@ -144,6 +145,10 @@ class TableSpec:
 
 
 
+#: relative tolerance of the ``control_above_CaL`` comparison (see :func:`solve_settings`)
+CONTROL_THRESHOLD_RTOL = 1e-9
+
+
 def solve_settings(settings, Ca, L):
     """``blade.solve`` keywords of a table entry at ``(Ca, L)`` from a table's settings (a
     :class:`TableSpec` as a dict, or a built table's attributes; entries missing from older
@@ -153,8 +158,11 @@ def solve_settings(settings, Ca, L):
     from ..solver.options import DEFAULT_MAX_CYCLES, MAX_REFINEMENTS
 
     above = settings.get("control_above_CaL")
+    # Ca L >= X: a node pair whose product is X up to rounding gets the controls whatever the
+    # last bits of the axes (numpy releases differ there; the fingerprint hashes 12 digits)
     controlled = bool(settings.get("accuracy_control", False)) or (
-        above is not None and not isinstance(above, str) and Ca * L > float(above))
+        above is not None and not isinstance(above, str)
+        and Ca * L >= float(above) * (1.0 - CONTROL_THRESHOLD_RTOL))
     out = {"n": int(settings["n"]), "steps_per_period": int(settings["steps_per_period"]),
            "tol": float(settings["tol"]), "accuracy_control": controlled,
            "max_cycles": int(settings["max_cycles"]),

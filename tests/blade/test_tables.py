@@ -316,11 +316,11 @@ def test_a_build_through_a_dask_scheduler_equals_a_local_build(tmp_path):
     np.testing.assert_array_equal(reopened.le_dissipation.values, local.le_dissipation.values)
 
 
-def test_control_above_CaL_solves_exactly_the_entries_above_it_with_the_controls():
-    """TableSpec.control_above_CaL = X: an entry with Ca L > X gets the solver's accuracy
-    controls with the single-solve cycle cap and refinements; at or below X, and with None, the
-    fixed table settings; the threshold is part of the fingerprint (a partial build with another
-    threshold cannot be resumed into this one)."""
+def test_control_above_CaL_solves_exactly_the_entries_at_or_above_it_with_the_controls():
+    """TableSpec.control_above_CaL = X: an entry with Ca L >= X (up to rounding of the axes) gets
+    the solver's accuracy controls with the single-solve cycle cap and refinements; below X, and
+    with None, the fixed table settings; the threshold is part of the fingerprint (a partial
+    build with another threshold cannot be resumed into this one)."""
     from blade.solver.options import DEFAULT_MAX_CYCLES, MAX_REFINEMENTS
 
     fixed = T.TableSpec(control_above_CaL=None)
@@ -330,11 +330,15 @@ def test_control_above_CaL_solves_exactly_the_entries_above_it_with_the_controls
     for bad in (0.0, -1e3, float("inf"), float("nan")):
         with pytest.raises(ValueError, match="control_above_CaL"):
             T.TableSpec(control_above_CaL=bad)
-    for Ca, L in [(1e2, 10.0), (250.0, 4.0), (1e3, 1.0)]:      # Ca L = 1e3 (at the limit) and below
+    for Ca, L in [(1e2, 9.99), (250.0, 3.99), (1e3, 1.0 - 1e-6)]:    # below the limit
         assert ctl.solve_settings(Ca, L) == fixed.solve_settings(Ca, L)
         assert ctl.solve_settings(Ca, L)["accuracy_control"] is False
-    s = ctl.solve_settings(1e3, 1.0 + 1e-9)
-    assert s["accuracy_control"] is True
+    # at the limit, and on the grid's Ca L = 1e3 diagonal whatever its last bits
+    diagonal = [(Ca, L) for Ca in ctl.Ca for L in ctl.L if abs(Ca * L / 1e3 - 1) < 1e-9]
+    assert len(diagonal) == 19
+    for Ca, L in [(1e3, 1.0), (1e3, 1.0 - 1e-12), (1e3, 1.0 + 1e-12)] + diagonal:
+        s = ctl.solve_settings(Ca, L)
+        assert s["accuracy_control"] is True, (Ca, L)
     assert (s["max_cycles"], s["max_refinements"]) == (DEFAULT_MAX_CYCLES, MAX_REFINEMENTS)
     assert (s["n"], s["steps_per_period"]) == (fixed.n, fixed.steps_per_period)
     assert fixed.solve_settings(1e5, 100.0)["accuracy_control"] is False
