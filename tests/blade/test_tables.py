@@ -55,6 +55,18 @@ def test_build_reuses_the_entries_of_a_table_built_with_the_same_settings(tmp_pa
         np.testing.assert_array_equal(new[var].sel(Ca=[0.1, 3.0, 100.0]).values, old[var].values)
     assert np.all(np.isfinite(new.le_rms.sel(Ca=1.0).values))
     assert new.attrs["fingerprint"] == finer.fingerprint()
+    # an entry that failed there is copied as failed (NaN, status 2, filled by this build), and
+    # where tables overlap the first given wins
+    failed, bumped = old.copy(deep=True), old.copy(deep=True)
+    failed["status"][0, 0, 0, 0] = 2
+    bumped["le_rms"][0, 0, 0, 1] *= 1.5
+    mask, vals = build_module.reused_entries(finer, [failed, bumped, old])
+    first = int(np.ravel_multi_index((0, 0, 0, 0), finer.shape))
+    second = int(np.ravel_multi_index((0, 0, 0, 1), finer.shape))
+    assert mask[first] and np.isnan(vals[first, :4]).all() and vals[first, 4] == 2
+    assert vals[second, 0] == float(old.le_rms[0, 0, 0, 1])      # from `failed`, given first
+    mask, vals = build_module.reused_entries(finer, [bumped, old])
+    assert vals[second, 0] == 1.5 * float(old.le_rms[0, 0, 0, 1])
     other = T.TableSpec(**{**SMALL, "S": 0.05})
     with pytest.raises(ValueError, match="S = 0.03 there, 0.05 here"):
         T.build(tmp_path / "other.nc", other, workers=1, progress=False, reuse=[old])
