@@ -14,14 +14,15 @@ import argparse
 import time
 from pathlib import Path
 
-from blade.cli import _control_threshold as _threshold   # "none" or a positive Ca L
+from blade.cli import control_threshold_argument   # "none" or a positive Ca L
 from blade.tables import TableSpec, build, info
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--workers", type=int, default=None)
-    ap.add_argument("--control-above-CaL", type=_threshold, default=TableSpec.control_above_CaL,
+    ap.add_argument("--control-above-CaL", type=control_threshold_argument,
+                    default=TableSpec.control_above_CaL,
                     help="accuracy controls for the entries above this Ca L, or 'none' "
                          f"(default: {TableSpec.control_above_CaL}, the shipped table's)")
     ap.add_argument("--reuse", action="append", default=[],

@@ -231,7 +231,7 @@ def _add_table(sub):
     b.add_argument("--rho-ratio", type=float, default=0.9)
     b.add_argument("--n", type=positive_int, default=48)
     b.add_argument("--steps-per-period", type=positive_int, default=80)
-    b.add_argument("--control-above-CaL", type=_control_threshold, default=_SHIPPED,
+    b.add_argument("--control-above-CaL", type=control_threshold_argument, default=_SHIPPED,
                    metavar="X|none",
                    help="solve the entries with Ca L >= X with the solver's accuracy controls "
                         "(default: the shipped table's; 'none': fixed settings everywhere)")
@@ -255,16 +255,14 @@ def _add_table(sub):
 _SHIPPED = object()   # not a string: argparse would convert a string default
 
 
-def _control_threshold(text):
-    if text.strip().lower() == "none":
-        return None
+def control_threshold_argument(text):
+    """argparse type of ``--control-above-CaL``: :func:`blade.tables.spec.parse_control_threshold`
+    with its message as argparse's error."""
+    from .tables.spec import parse_control_threshold
     try:
-        v = float(text)
-    except ValueError:
-        v = float("nan")
-    if not v > 0 or v == float("inf"):
-        raise argparse.ArgumentTypeError(f"{text!r}: a positive Ca L, or 'none'")
-    return v
+        return parse_control_threshold(text)
+    except ValueError as err:
+        raise argparse.ArgumentTypeError(str(err)) from None
 
 
 def _cmd_table_build(a):

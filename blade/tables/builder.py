@@ -173,7 +173,6 @@ def reused_entries(spec: TableSpec, tables):
     :func:`solve_chunk` (NaN where not copied; the refinement count is not stored in a table,
     so it is NaN)."""
     import dataclasses
-    from ..solver import SOLVER_VERSION
     from .store import open_table
     npts = int(np.prod(spec.shape))
     mask = np.zeros(npts, dtype=bool)
@@ -184,18 +183,15 @@ def reused_entries(spec: TableSpec, tables):
         axes = {c: [float(v) for v in ds[c].values] for c in ("Ca", "B", "L", "KC")}
         own = dataclasses.replace(spec, **axes)
         if own.fingerprint() != ds.attrs.get("fingerprint"):
-            # how each setting is written into a table's attributes
-            here = {**asdict(spec), "CM": "KC law" if spec.CM is None else spec.CM}
-            differ = [f"{k} = {_plain(ds.attrs[k])!r} there, {here[k]!r} here"
-                      for k in ("S", "rho_ratio", "CF", "CM", "n", "steps_per_period", "tol",
-                                "max_cycles", "accuracy_control", "max_refinements",
-                                "added_mass", "control_above_CaL")
-                      if k in ds.attrs and not _same(ds.attrs[k], here[k])]
-            if "control_above_CaL" not in ds.attrs and spec.control_above_CaL is not None:
-                differ.append(f"control_above_CaL = None there, {spec.control_above_CaL!r} here")
-            if ds.attrs.get("solver_version") != SOLVER_VERSION:
-                differ.append(f"solver_version = {ds.attrs.get('solver_version')!r} there, "
-                              f"{SOLVER_VERSION!r} here")
+            here = setting_attributes(spec)
+            # a key absent from either side is a setting's default (written only when set),
+            # except the threshold, whose absence means None
+            differ = [f"{k} = {_plain(ds.attrs[k])!r} there, {v!r} here"
+                      for k, v in here.items() if k in ds.attrs and not _same(ds.attrs[k], v)]
+            there = ds.attrs.get("control_above_CaL")
+            if (there is None) != (spec.control_above_CaL is None):
+                differ.append(f"control_above_CaL = {_plain(there)!r} there, "
+                              f"{spec.control_above_CaL!r} here")
             raise ValueError(
                 f"table to reuse ({table if is_path else 'dataset'}) was built with other "
                 f"settings ({'; '.join(differ) or 'fingerprint differs: the control limits'}): its "
@@ -226,21 +222,38 @@ def reused_entries(spec: TableSpec, tables):
     return mask, vals
 
 
+def setting_attributes(spec: TableSpec):
+    """The settings of ``spec`` (all but the axes and the chunking) as a table stores them in its
+    attributes: what :func:`reused_entries` compares to name the settings two tables differ in."""
+    from ..solver import SOLVER_VERSION
+    return {
+        "S": spec.S, "rho_ratio": spec.rho_ratio, "CF": spec.CF,
+        "CM": "KC law" if spec.CM is None else spec.CM,
+        "n": spec.n, "steps_per_period": spec.steps_per_period, "tol": spec.tol,
+        "max_cycles": spec.max_cycles, "solver_version": SOLVER_VERSION,
+        "accuracy_control": int(spec.accuracy_control),
+        "max_refinements": int(spec.max_refinements),
+        "added_mass": spec.added_mass,
+        # absent, not None: netCDF has no None (and tables before the option have no such key)
+        **({} if spec.control_above_CaL is None else
+           {"control_above_CaL": float(spec.control_above_CaL)}),
+    }
+
+
 def _plain(v):
     """A netCDF attribute as the Python value it was written from (np.float64(5.0) -> 5.0)."""
     return v.item() if isinstance(v, np.generic) else v
 
 
 def _same(a, b):
-    try:
+    numbers = (int, float, np.number)
+    if isinstance(a, numbers) and isinstance(b, numbers):
         return float(a) == float(b)
-    except (TypeError, ValueError):
-        return str(a) == str(b)
+    return str(a) == str(b)   # strings as strings: solver version "1.10" is not "1.1"
 
 
 def _assemble(spec: TableSpec, pts, done):
     import xarray as xr
-    from ..solver import SOLVER_VERSION
     from ..coefficients import describe_models
 
     vals = np.full((len(pts), 6), np.nan)
@@ -279,16 +292,8 @@ def _assemble(spec: TableSpec, pts, done):
     attrs = {
         "title": "Effective blade length l_e/l(Ca, B, L, KC) from the Luhar & Nepf (2016) model",
         "format": TABLE_FORMAT,
-        "S": spec.S, "rho_ratio": spec.rho_ratio, "CF": spec.CF,
-        "CM": "KC law" if spec.CM is None else spec.CM,
+        **setting_attributes(spec),
         "coefficient_models": describe_models(None, spec.CM, spec.CF),
-        "n": spec.n, "steps_per_period": spec.steps_per_period, "tol": spec.tol,
-        "max_cycles": spec.max_cycles, "solver_version": SOLVER_VERSION,
-        "accuracy_control": int(spec.accuracy_control),
-        "max_refinements": int(spec.max_refinements),
-        "added_mass": spec.added_mass,
-        **({} if spec.control_above_CaL is None else
-           {"control_above_CaL": float(spec.control_above_CaL)}),
         "fingerprint": spec.fingerprint(),
         "interpolation": "in log(le): cubic Hermite (modified Akima slopes) over log(Ca), "
                          "log(B), log(L); linear over log(KC)",

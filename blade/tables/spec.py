@@ -89,11 +89,8 @@ class TableSpec:
     def __post_init__(self):
         from ..solver import ADDED_MASS_FORMS
         if self.control_above_CaL is not None:
-            v = float(self.control_above_CaL)
-            if not 0 < v < float("inf"):
-                raise ValueError(f"table control_above_CaL = {self.control_above_CaL!r}: must "
-                                 "be a positive finite Ca L, or None (fixed settings everywhere)")
-            self.control_above_CaL = v   # 1000 and 1e3 are one build (one fingerprint)
+            # 1000 and 1e3 are one build (one fingerprint)
+            self.control_above_CaL = _threshold(self.control_above_CaL, self.control_above_CaL)
         if self.added_mass not in ADDED_MASS_FORMS:
             raise ValueError(f"table added_mass = {self.added_mass!r}: must be one of "
                              f"{', '.join(map(repr, ADDED_MASS_FORMS))}")
@@ -148,6 +145,26 @@ class TableSpec:
 
 #: relative tolerance of the ``control_above_CaL`` comparison (see :func:`solve_settings`)
 CONTROL_THRESHOLD_RTOL = 1e-9
+
+
+def parse_control_threshold(text):
+    """``TableSpec.control_above_CaL`` from the text of a command-line option: ``"none"`` (any
+    case) gives None (fixed settings everywhere), a number a positive finite Ca L; anything else
+    raises ValueError naming the value."""
+    if str(text).strip().lower() == "none":
+        return None
+    return _threshold(text, text)
+
+
+def _threshold(value, given):
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        value = float("nan")
+    if not 0 < value < float("inf"):
+        raise ValueError(f"table control_above_CaL = {given!r}: must be a positive finite Ca L, "
+                         "or None ('none' on the command line: fixed settings everywhere)")
+    return value
 
 
 def solve_settings(settings, Ca, L):

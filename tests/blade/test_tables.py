@@ -259,8 +259,10 @@ def test_table_build_cli_sets_the_control_threshold(tmp_path, capsys):
     assert not list(tmp_path.glob("u.nc*"))
     parse = build_parser().parse_args
     assert parse(["table", "build", "-o", "x.nc", "--control-above-CaL", "none"]).control_above_CaL is None
-    with pytest.raises(SystemExit):
-        parse(["table", "build", "-o", "x.nc", "--control-above-CaL", "0"])
+    for bad in ("0", "-5", "inf", "abc"):
+        with pytest.raises(SystemExit):
+            parse(["table", "build", "-o", "x.nc", "--control-above-CaL", bad])
+        assert f"control_above_CaL = {bad!r}: must be a positive" in capsys.readouterr().err
     assert T.TableSpec().control_above_CaL == T.default().attrs.get("control_above_CaL")
 
 
