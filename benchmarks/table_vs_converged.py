@@ -19,6 +19,7 @@ B 1-170, KC 6-1000, L 0.2-70.
 """
 import argparse
 import itertools
+import os
 import time
 import warnings
 
@@ -116,18 +117,9 @@ def _own_settings(a, pts, ds):
     # the fingerprint holds the solver version the table was built with, not today's
     cache = (f"{a.references[:-4]}_own_{ds.attrs['fingerprint']}_solver{SOLVER_VERSION}.npz"
              if a.references else None)
-    if cache:
-        try:
-            with np.load(cache) as f:
-                if all(np.array_equal(f[k], v) for k, v in pts.items()):
-                    return f["le"]
-        except FileNotFoundError:
-            pass
-    le = np.array([solve_point(Ca=pts["Ca"][i], B=pts["B"][i], KC=pts["KC"][i], L=pts["L"][i],
-                               spec=dict(ds.attrs))[2] for i in range(a.points)])
-    if cache:
-        np.savez(cache, le=le, **pts)
-    return le
+    return _cached(cache, pts, lambda: np.array([
+        solve_point(Ca=pts["Ca"][i], B=pts["B"][i], KC=pts["KC"][i], L=pts["L"][i],
+                    spec=dict(ds.attrs))[2] for i in range(a.points)]), what="own-settings solves")
 
 
 def _references(a, pts, S, rho_ratio):
@@ -135,30 +127,46 @@ def _references(a, pts, S, rho_ratio):
     exactly these points, settings and solver version."""
     import blade
     from blade.solver import SOLVER_VERSION, SolverError
-    key = np.array([a.seed, a.points, a.n, a.steps, S, rho_ratio], dtype=float)
-    if a.references:
+
+    def solve_all():
+        le = np.full(a.points, np.nan)
+        for i in range(a.points):
+            try:
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore")
+                    r = blade.solve(Ca=pts["Ca"][i], B=pts["B"][i], KC=pts["KC"][i],
+                                    L=pts["L"][i], S=S, rho_ratio=rho_ratio, n=a.n,
+                                    steps_per_period=a.steps, max_cycles=150)
+                le[i] = r.summary["le_dissipation"]
+            except SolverError:
+                pass
+        return le
+
+    key = {"key": np.array([a.seed, a.points, a.n, a.steps, S, rho_ratio], dtype=float),
+           "solver_version": np.array(str(SOLVER_VERSION))}
+    return _cached(a.references, pts, solve_all, key, what="references")
+
+
+def _cached(path, pts, compute, key=None, *, what):
+    """``compute()`` (l_e/l at the points ``pts``), or its result from the .npz ``path`` when that
+    holds exactly these points and ``key`` arrays; a new result replaces the file atomically.
+    ``path`` None: no cache."""
+    key = key or {}
+    if path:
         try:
-            with np.load(a.references) as f:
-                if (np.array_equal(f["key"], key) and str(f["solver_version"]) == str(SOLVER_VERSION)
-                        and all(np.array_equal(f[k], v) for k, v in pts.items())):
-                    print(f"references from {a.references}")
+            with np.load(path) as f:
+                if all(k in f.files and np.array_equal(f[k], v)
+                       for k, v in {**key, **pts}.items()):
+                    print(f"{what} from {path}")
                     return f["le"]
-            print(f"{a.references} holds other points or settings: replacing it")
+            print(f"{path} holds other points or settings: replacing it")
         except FileNotFoundError:
             pass
-    le = np.full(a.points, np.nan)
-    for i in range(a.points):
-        try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")
-                r = blade.solve(Ca=pts["Ca"][i], B=pts["B"][i], KC=pts["KC"][i], L=pts["L"][i],
-                                S=S, rho_ratio=rho_ratio, n=a.n, steps_per_period=a.steps,
-                                max_cycles=150)
-            le[i] = r.summary["le_dissipation"]
-        except SolverError:
-            pass
-    if a.references:
-        np.savez(a.references, key=key, solver_version=str(SOLVER_VERSION), le=le, **pts)
+    le = compute()
+    if path:
+        tmp = f"{path[:-4]}.tmp.npz"    # np.savez appends .npz to a name without it
+        np.savez(tmp, le=le, **key, **pts)
+        os.replace(tmp, path)
     return le
 
 
