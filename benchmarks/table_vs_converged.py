@@ -3,7 +3,7 @@ discretisation), at random points inside the seagrass field ranges.
 
     python benchmarks/table_vs_converged.py [--points 40] [--seed 3] [--n 128] [--steps 960]
                                             [--table PATH]... [--references FILE.npz]
-                                            [--split] [--figure PNG]
+                                            [--split] [--by-axis K] [--figure PNG]
 
 The table's own check (table_accuracy.py) compares against direct solves at the table's coarse
 settings, which measures interpolation only; this script compares against a fine reference
@@ -13,7 +13,11 @@ side) instead of the shipped one; `--figure` plots their errors against Ca L;
 `--references FILE` keeps the reference solves in an .npz keyed by the points, the reference
 settings and the solver version, so that scoring a second table costs no solves; `--split`
 also solves each point at each table's own settings (cached beside `--references`) and splits
-the error into interpolation and discretisation.
+the error into interpolation and discretisation. `--by-axis K` (with `--split`) takes the K
+points of largest total error and, at each, interpolates linearly in log along one axis at a
+time between its two bracketing nodes, the other three groups at the point's own values (2
+solves per axis at the table's settings): which axis's node spacing the interpolation error
+comes from, and so where a refinement pays.
 Field ranges (Luhar & Nepf 2016, section 3.2): Ca 10-1.6e5 (capped at the table's 1e5),
 B 1-170, KC 6-1000, L 0.2-70.
 """
@@ -40,7 +44,12 @@ def main(argv=None):
                     help="also solve each point at each table's own settings, to split its error "
                          "into interpolation (table vs that solve) and discretisation (that "
                          "solve vs the reference); kept beside --references")
+    ap.add_argument("--by-axis", type=int, default=0, metavar="K",
+                    help="with --split: the interpolation error along each axis alone at the K "
+                         "points of largest total error (8 solves per point)")
     a = ap.parse_args(argv)
+    if a.by_axis and not a.split:
+        ap.error("--by-axis needs --split (the solve at the table's settings at each point)")
     if a.references and not a.references.endswith(".npz"):
         ap.error(f"--references {a.references}: the cache is an .npz file; name it *.npz")
     import blade
@@ -84,9 +93,42 @@ def main(argv=None):
                 x = np.abs(x - 1)
                 print(f"  {what}: median {np.median(x) * 100:.2f} %, 95th pct "
                       f"{np.percentile(x, 95) * 100:.2f} %, max {x.max() * 100:.1f} %")
+            if a.by_axis:
+                _by_axis(a.by_axis, pts, ds, est, own, ref, ok & ~np.isnan(own))
         scored.append((name, ds, e))
     if a.figure:
         _figure(a, pts, ok, scored)
+
+
+def _by_axis(k, pts, ds, est, own, ref, ok):
+    """At the k points of largest total error: the 1-D interpolation error along each axis alone
+    (linear in log between the bracketing nodes, the other groups exact) against the solve at the
+    table's settings at the point."""
+    from blade.tables.direct import solve_point
+    axes = ("Ca", "B", "L", "KC")
+    total = np.where(ok, np.abs(est / ref - 1), -1.0)
+    worst = [i for i in np.argsort(total)[::-1][:k] if total[i] >= 0]
+    print(f"  the {len(worst)} points of largest total error, and the 1-D interpolation error "
+          "along each axis alone (linear in log between its bracketing nodes):")
+    print("      Ca        B        L       KC     Ca L   total  interp  discr |"
+          + "".join(f" {ax:>6}" for ax in axes))
+    for i in worst:
+        one = []
+        for ax in axes:
+            nodes = ds[ax].values
+            j = int(np.clip(np.searchsorted(nodes, pts[ax][i]), 1, nodes.size - 1))
+            ends = []
+            for node in nodes[j - 1:j + 1]:
+                p = {c: float(pts[c][i]) for c in axes}
+                p[ax] = float(node)
+                ends.append(solve_point(**p, spec=dict(ds.attrs))[2])
+            t = np.log(pts[ax][i] / nodes[j - 1]) / np.log(nodes[j] / nodes[j - 1])
+            line = np.exp((1 - t) * np.log(ends[0]) + t * np.log(ends[1]))
+            one.append(abs(line / own[i] - 1) * 100)
+        print(f"  {pts['Ca'][i]:8.3g} {pts['B'][i]:8.3g} {pts['L'][i]:8.3g} {pts['KC'][i]:8.3g} "
+              f"{pts['Ca'][i] * pts['L'][i]:8.2g} {total[i] * 100:6.2f}% "
+              f"{abs(est[i] / own[i] - 1) * 100:6.2f}% {abs(own[i] / ref[i] - 1) * 100:6.2f}% |"
+              + "".join(f" {v:5.2f}%" if np.isfinite(v) else "   fail" for v in one))
 
 
 def _figure(a, pts, ok, scored):
