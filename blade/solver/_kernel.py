@@ -505,31 +505,32 @@ def _sweep(N, h, ths, cth, sth, fr, fi, A, Bt, Dr, Di, Kb, y, alpha, betar, beta
     ay = abs(y0)
     if ay > ymax:
         ymax = ay
-    c = cth[0]
-    s = sth[0]
-    Wr = h * c * y0
-    Wi = -h * s * y0
-    d2 = y0 * y0
-    cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0))
-    sd = y0 * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0)))
-    cth[0] = c * cd - s * sd
-    sth[0] = s * cd + c * sd
+    Wr = h * cth[0] * y0
+    Wi = -h * sth[0] * y0
+    _rotate(cth, sth, 0, y0)
     for k in range(1, N):
         yk = alpha[k] * y[k - 1] + betar[k] * Wr + betai[k] * Wi + gamma[k]
         y[k] = yk
         ay = abs(yk)
         if ay > ymax:   # (a NaN never passes: the caller's blow-up test sees the rest)
             ymax = ay
-        c = cth[k]
-        s = sth[k]
-        Wr += h * c * yk
-        Wi -= h * s * yk
-        d2 = yk * yk
-        cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0))
-        sd = yk * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0)))
-        cth[k] = c * cd - s * sd
-        sth[k] = s * cd + c * sd
+        Wr += h * cth[k] * yk
+        Wi -= h * sth[k] * yk
+        _rotate(cth, sth, k, yk)
     return ymax
+
+
+@njit(cache=True, inline="always")
+def _rotate(cth, sth, k, y):
+    """``cth[k], sth[k]`` <- cos, sin of ``theta_k + y``, with ``cos y``, ``sin y`` by their series
+    to ``y^4`` and ``y^5`` (see :func:`_sweep` for when that is exact enough)."""
+    c = cth[k]
+    s = sth[k]
+    d2 = y * y
+    cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0))
+    sd = y * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0)))
+    cth[k] = c * cd - s * sd
+    sth[k] = s * cd + c * sd
 
 
 @njit(cache=True)
