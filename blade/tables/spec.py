@@ -76,14 +76,13 @@ class TableSpec:
     added_mass: str = "rate"
     #: solve the entries with Ca L at or above this with the solver's accuracy controls (time
     #: step and grid refined where their error estimates ask, the single-solve cycle cap and
-    #: refinements):
-    #: there the fixed (n, steps_per_period) under-resolve the bending layer, ~ l (Ca L)^(-1/4)
-    #: thick (benchmarks/table_resolution.py: 1e3 takes the field p95 from 12.7 % to 0.84 %,
-    #: docs/tables.md); None: the fixed settings everywhere, as the shipped table is built (with
-    #: 1e3 its build takes hours on 2 cores instead of 17 min, docs/tables.md "Build time"). The
-    #: comparison is ``Ca L >= X (1 - 1e-9)``: node pairs whose product is X up to rounding get
-    #: the controls on any numpy (docs/tables.md "The table without the tail")
-    control_above_CaL: float | None = None
+    #: refinements): there the fixed (n, steps_per_period) under-resolve the bending layer,
+    #: ~ l (Ca L)^(-1/4) thick. The shipped table is built so (hours on 2 cores instead of
+    #: 17 min; docs/tables.md "The large-Ca L entries" has the evidence for 1e3 and the cost);
+    #: None: the fixed settings everywhere, as the tables before it. The comparison is
+    #: ``Ca L >= X (1 - 1e-9)``: node pairs whose product is X up to rounding get the controls
+    #: on any numpy.
+    control_above_CaL: float | None = 1e3
     chunk: int = 256
 
     def __post_init__(self):

@@ -1,5 +1,7 @@
 """Effective-length tables: build/resume, shipped table sanity and accuracy, lookup API."""
 
+import re
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -75,6 +77,13 @@ def test_build_reuses_the_entries_of_a_table_built_with_the_same_settings(tmp_pa
         T.build(tmp_path / "sub" / "cm.nc", T.TableSpec(**{**SMALL, "CM": 2.0}), workers=1,
                 progress=False, reuse=[old])
     assert not (tmp_path / "sub").exists()
+    # versions are strings, not numbers: "1.60" is another solver than "1.6"
+    from blade.solver import SOLVER_VERSION
+    stale = old.copy()
+    stale.attrs = {**old.attrs, "solver_version": SOLVER_VERSION + "0", "fingerprint": "0" * 16}
+    with pytest.raises(ValueError, match=re.escape(
+            f"solver_version = {SOLVER_VERSION + '0'!r} there, {SOLVER_VERSION!r} here")):
+        build_module.reused_entries(finer, [stale])
 
 
 def test_mismatched_partial_build_is_reported(tmp_path):
@@ -263,7 +272,7 @@ def test_table_build_cli_sets_the_control_threshold(tmp_path, capsys):
         with pytest.raises(SystemExit):
             parse(["table", "build", "-o", "x.nc", "--control-above-CaL", bad])
         assert f"control_above_CaL = {bad!r}: must be a positive" in capsys.readouterr().err
-    assert T.TableSpec().control_above_CaL == T.default().attrs.get("control_above_CaL")
+    assert T.TableSpec().control_above_CaL == T.default().attrs["control_above_CaL"] == 1e3
 
 
 def test_shipped_table_is_reproducible_by_its_build_command():
@@ -278,7 +287,13 @@ def test_shipped_table_is_reproducible_by_its_build_command():
     assert ds.attrs["fingerprint"] == spec.fingerprint()
     rng = np.random.default_rng(11)
     ok = np.argwhere(ds.status.values == 0)
-    for idx in ok[rng.choice(len(ok), 6, replace=False)]:
+    CaL = ds.Ca.values[ok[:, 0]] * ds.L.values[ok[:, 2]]
+    # entries on both sides of the control threshold: fixed settings and accuracy controls
+    above = CaL >= spec.control_above_CaL * (1 - 1e-9)
+    assert above.any() and (~above).any()
+    picks = np.concatenate([rng.choice(np.flatnonzero(~above), 4, replace=False),
+                            rng.choice(np.flatnonzero(above), 3, replace=False)])
+    for idx in ok[picks]:
         Ca, B, L, KC = (float(ds[c].values[i]) for c, i in zip(("Ca", "B", "L", "KC"), idx))
         vals = solve_point(Ca=Ca, B=B, KC=KC, L=L, spec=dataclasses.asdict(spec))
         for var, v in zip(T.VARIABLES, vals[:4]):
