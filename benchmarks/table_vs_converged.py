@@ -17,7 +17,8 @@ the error into interpolation and discretisation. `--by-axis K` (with `--split`) 
 points of largest total error and, at each, interpolates linearly in log along one axis at a
 time between its two bracketing nodes, the other three groups at the point's own values (2
 solves per axis at the table's settings): which axis's node spacing the interpolation error
-comes from, and so where a refinement pays.
+comes from, and so where a refinement pays; and the same with that axis's spacing halved (its
+geometric midpoint solved too: 3 solves per axis), what the refinement would give there.
 Field ranges (Luhar & Nepf 2016, section 3.2): Ca 10-1.6e5 (capped at the table's 1e5),
 B 1-170, KC 6-1000, L 0.2-70.
 """
@@ -46,7 +47,7 @@ def main(argv=None):
                          "solve vs the reference); kept beside --references")
     ap.add_argument("--by-axis", type=int, default=0, metavar="K",
                     help="with --split: the interpolation error along each axis alone at the K "
-                         "points of largest total error (8 solves per point)")
+                         "points of largest total error, at the table's node spacing and at half of it (12 solves per point)")
     a = ap.parse_args(argv)
     if a.by_axis and not a.split:
         ap.error("--by-axis needs --split (the solve at the table's settings at each point)")
@@ -103,32 +104,42 @@ def main(argv=None):
 def _by_axis(k, pts, ds, est, own, ref, ok):
     """At the k points of largest total error: the 1-D interpolation error along each axis alone
     (linear in log between the bracketing nodes, the other groups exact) against the solve at the
-    table's settings at the point."""
+    table's settings at the point, at the table's node spacing and at half of it."""
     from blade.tables.direct import solve_point
     axes = ("Ca", "B", "L", "KC")
     total = np.where(ok, np.abs(est / ref - 1), -1.0)
     worst = [i for i in np.argsort(total)[::-1][:k] if total[i] >= 0]
     print(f"  the {len(worst)} points of largest total error, and the 1-D interpolation error "
-          "along each axis alone (linear in log between its bracketing nodes):")
+          "along each axis alone (linear in log between the bracketing nodes), at the table's "
+          "spacing / at half of it:")
     print("      Ca        B        L       KC     Ca L   total  interp  discr |"
-          + "".join(f" {ax:>6}" for ax in axes))
+          + "".join(f" {ax:>13}" for ax in axes))
+
+    def along(i, ax, x):
+        p = {c: float(pts[c][i]) for c in axes}
+        p[ax] = float(x)
+        return solve_point(**p, spec=dict(ds.attrs))[2]
+
+    def line(x, x0, x1, v0, v1):
+        t = np.log(x / x0) / np.log(x1 / x0)
+        return np.exp((1 - t) * np.log(v0) + t * np.log(v1))
+
     for i in worst:
-        one = []
+        cols = []
         for ax in axes:
             nodes = ds[ax].values
             j = int(np.clip(np.searchsorted(nodes, pts[ax][i]), 1, nodes.size - 1))
-            ends = []
-            for node in nodes[j - 1:j + 1]:
-                p = {c: float(pts[c][i]) for c in axes}
-                p[ax] = float(node)
-                ends.append(solve_point(**p, spec=dict(ds.attrs))[2])
-            t = np.log(pts[ax][i] / nodes[j - 1]) / np.log(nodes[j] / nodes[j - 1])
-            line = np.exp((1 - t) * np.log(ends[0]) + t * np.log(ends[1]))
-            one.append(abs(line / own[i] - 1) * 100)
+            x, lo, hi = pts[ax][i], nodes[j - 1], nodes[j]
+            mid = np.sqrt(lo * hi)
+            v_lo, v_mid, v_hi = (along(i, ax, z) for z in (lo, mid, hi))
+            full = line(x, lo, hi, v_lo, v_hi)
+            half = line(x, lo, mid, v_lo, v_mid) if x <= mid else line(x, mid, hi, v_mid, v_hi)
+            cols.append(" ".join(f"{abs(v / own[i] - 1) * 100:5.2f}%" if np.isfinite(v) else
+                                 "  fail" for v in (full, half)))
         print(f"  {pts['Ca'][i]:8.3g} {pts['B'][i]:8.3g} {pts['L'][i]:8.3g} {pts['KC'][i]:8.3g} "
               f"{pts['Ca'][i] * pts['L'][i]:8.2g} {total[i] * 100:6.2f}% "
               f"{abs(est[i] / own[i] - 1) * 100:6.2f}% {abs(own[i] / ref[i] - 1) * 100:6.2f}% |"
-              + "".join(f" {v:5.2f}%" if np.isfinite(v) else "   fail" for v in one))
+              + "".join(f" {c}" for c in cols))
 
 
 def _figure(a, pts, ok, scored):
