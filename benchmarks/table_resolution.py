@@ -22,6 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
+from blade.cli import control_threshold_argument   # "none" or a positive Ca L
+
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 BOX = {"Ca": (10, 1e5), "B": (1, 170), "KC": (6, 1000), "L": (0.2, 70)}
@@ -63,8 +65,8 @@ def main(argv=None):
     ap.add_argument("--points", type=int, default=40)
     ap.add_argument("--seed", type=int, default=3)
     ap.add_argument("--candidates", default="48/80,48/80/control,96/160,table")
-    ap.add_argument("--table-above", type=float, default=1e3,
-                    help="control_above_CaL of the 'table' candidate (TableSpec)")
+    ap.add_argument("--table-above", type=control_threshold_argument, default=1e3,
+                    help="control_above_CaL of the 'table' candidate (TableSpec), or 'none'")
     a = ap.parse_args(argv)
     from blade.tables import TableSpec
 

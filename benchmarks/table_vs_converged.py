@@ -49,6 +49,8 @@ def main(argv=None):
                     help="with --split: the interpolation error along each axis alone at the K "
                          "points of largest total error, at the table's node spacing and at half of it (12 solves per point)")
     a = ap.parse_args(argv)
+    if a.by_axis < 0:
+        ap.error(f"--by-axis {a.by_axis}: the number of points, 0 or more")
     if a.by_axis and not a.split:
         ap.error("--by-axis needs --split (the solve at the table's settings at each point)")
     if a.references and not a.references.endswith(".npz"):
@@ -204,6 +206,7 @@ def _cached(path, pts, compute, key=None, *, what):
     """``compute()`` (l_e/l at the points ``pts``), or its result from the .npz ``path`` when that
     holds exactly these points and ``key`` arrays; a new result replaces the file atomically.
     ``path`` None: no cache."""
+    import zipfile
     key = key or {}
     if path:
         try:
@@ -215,9 +218,11 @@ def _cached(path, pts, compute, key=None, *, what):
             print(f"{path} holds other points or settings: replacing it")
         except FileNotFoundError:
             pass
+        except (zipfile.BadZipFile, EOFError, ValueError, OSError) as exc:
+            print(f"{path} is unreadable ({exc}): replacing it")
     le = compute()
     if path:
-        tmp = f"{path[:-4]}.tmp.npz"    # np.savez appends .npz to a name without it
+        tmp = f"{path[:-4]}.tmp{os.getpid()}.npz"   # np.savez appends .npz to a name without it
         np.savez(tmp, le=le, **key, **pts)
         os.replace(tmp, path)
     return le

@@ -184,10 +184,14 @@ def reused_entries(spec: TableSpec, tables):
         own = dataclasses.replace(spec, **axes)
         if own.fingerprint() != ds.attrs.get("fingerprint"):
             here = setting_attributes(spec)
-            # a key absent from either side is a setting's default (written only when set),
-            # except the threshold, whose absence means None
-            differ = [f"{k} = {_plain(ds.attrs[k])!r} there, {v!r} here"
-                      for k, v in here.items() if k in ds.attrs and not _same(ds.attrs[k], v)]
+            # a key absent there is a table older than the setting, built with the default of
+            # its time (no added_mass meant "projected"): named as absent, not guessed
+            differ = [f"{k} = {_plain(ds.attrs[k])!r} there, {v!r} here" if k in ds.attrs
+                      else f"{k} absent there (a table older than the setting), {v!r} here"
+                      for k, v in here.items()
+                      if k != "control_above_CaL"
+                      and (k not in ds.attrs or not _same(ds.attrs[k], v))]
+            # the threshold is written only when set: absent means None
             there = ds.attrs.get("control_above_CaL")
             if (there is None) != (spec.control_above_CaL is None):
                 differ.append(f"control_above_CaL = {_plain(there)!r} there, "

@@ -84,6 +84,12 @@ def test_build_reuses_the_entries_of_a_table_built_with_the_same_settings(tmp_pa
     with pytest.raises(ValueError, match=re.escape(
             f"solver_version = {SOLVER_VERSION + '0'!r} there, {SOLVER_VERSION!r} here")):
         build_module.reused_entries(finer, [stale])
+    # a setting a table is older than is named as absent, not taken for today's default
+    older = old.copy()
+    older.attrs = {k: v for k, v in old.attrs.items() if k != "added_mass"}
+    older.attrs["fingerprint"] = "0" * 16
+    with pytest.raises(ValueError, match="added_mass absent there .*'rate' here"):
+        build_module.reused_entries(finer, [older])
 
 
 def test_mismatched_partial_build_is_reported(tmp_path):
