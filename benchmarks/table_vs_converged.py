@@ -24,7 +24,6 @@ B 1-170, KC 6-1000, L 0.2-70.
 """
 import argparse
 import itertools
-import os
 import time
 import warnings
 
@@ -47,7 +46,8 @@ def main(argv=None):
                          "solve vs the reference); kept beside --references")
     ap.add_argument("--by-axis", type=int, default=0, metavar="K",
                     help="with --split: the interpolation error along each axis alone at the K "
-                         "points of largest total error, at the table's node spacing and at half of it (12 solves per point)")
+                         "points of largest total error, at the table's node spacing and at "
+                         "half of it (12 solves per point)")
     a = ap.parse_args(argv)
     if a.by_axis < 0:
         ap.error(f"--by-axis {a.by_axis}: the number of points, 0 or more")
@@ -222,9 +222,9 @@ def _cached(path, pts, compute, key=None, *, what):
             print(f"{path} is unreadable ({exc}): replacing it")
     le = compute()
     if path:
-        tmp = f"{path[:-4]}.tmp{os.getpid()}.npz"   # np.savez appends .npz to a name without it
-        np.savez(tmp, le=le, **key, **pts)
-        os.replace(tmp, path)
+        from blade.io import atomic_path
+        with atomic_path(path, ".tmp.npz") as tmp:   # np.savez appends .npz to other names
+            np.savez(tmp, le=le, **key, **pts)
     return le
 
 

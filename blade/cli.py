@@ -290,11 +290,10 @@ def _cmd_table_build(a):
                      steps_per_period=a.steps_per_period, **control)
     from .console import check_output_paths
     check_output_paths({"-o": a.output}, {f"--reuse {p}": p for p in a.reuse})
+    from .tables.builder import ReuseError
     try:
         ds = build(a.output, spec, workers=a.workers, scheduler=a.scheduler, reuse=a.reuse)
-    except ValueError as exc:
-        if "table to reuse" not in str(exc):
-            raise
+    except ReuseError as exc:
         raise UsageError(str(exc)) from exc
     print(info(ds))
     return 0

@@ -25,7 +25,7 @@ dask.distributed cluster, for the builders and canopy's sweeps and ensembles),
 ``_lookup_kernel`` (the numba interpolation), ``_inpaint`` (filling failed points). The figure
 is :func:`blade.plots.plot_table`.
 """
-from .builder import PartialBuildError, build
+from .builder import PartialBuildError, ReuseError, build
 from .direct import check_accuracy, solve_with_table_settings
 from .lookup import ExtrapolationWarning, effective_length, effective_length_dimensional, \
     node_slopes
@@ -37,7 +37,7 @@ from .store import DEFAULT_TABLE, default, info, open_table, write_table
 
 __all__ = ["BladeProperties", "SceneTable", "build_scene_table", "BladeFamily",
            "BlendedSceneTable", "build_tables", "prepare_family", "parallel_map", "TableSpec",
-           "build", "PartialBuildError", "effective_length",
+           "build", "PartialBuildError", "ReuseError", "effective_length",
            "effective_length_dimensional", "ExtrapolationWarning", "open_table", "write_table",
            "default", "info", "check_accuracy", "solve_with_table_settings", "node_slopes",
            "kc_kinks", "default_axis", "KINDS", "VARIABLES", "TABLE_FORMAT", "DEFAULT_TABLE"]

@@ -24,6 +24,10 @@ class PartialBuildError(RuntimeError):
     """A partial build on disk does not match the requested build or is corrupt."""
 
 
+class ReuseError(ValueError):
+    """A table given to ``build(..., reuse=...)`` was built with other settings."""
+
+
 def solve_chunk(args):
     """Solve a chunk of points: (chunk_id, indices, points, spec) -> (chunk_id, indices, values)."""
     chunk_id, idx, pts, spec = args
@@ -115,7 +119,7 @@ def build(out_path, spec: TableSpec | None = None, *, workers=None, scheduler=No
         of this build (e.g. a finer or wider grid around an existing table). A table is used
         only if it was built with exactly this build's settings (same fingerprint for its own
         axes: fixed inputs, resolution, controls, solver version); otherwise ``ValueError``
-        names the settings that differ. Entries where it failed are copied as failed; where
+        (:class:`ReuseError`) names the settings that differ. Entries where it failed are copied as failed; where
         tables overlap, the first one given wins.
 
     Returns
@@ -196,7 +200,7 @@ def reused_entries(spec: TableSpec, tables):
             if (there is None) != (spec.control_above_CaL is None):
                 differ.append(f"control_above_CaL = {_plain(there)!r} there, "
                               f"{spec.control_above_CaL!r} here")
-            raise ValueError(
+            raise ReuseError(
                 f"table to reuse ({table if is_path else 'dataset'}) was built with other "
                 f"settings ({'; '.join(differ) or 'fingerprint differs: the control limits'}): its "
                 "entries would not be this build's; build without it, or with its settings")

@@ -293,9 +293,9 @@ def test_shipped_table_is_reproducible_by_its_build_command():
     assert ds.attrs["fingerprint"] == spec.fingerprint()
     rng = np.random.default_rng(11)
     ok = np.argwhere(ds.status.values == 0)
-    CaL = ds.Ca.values[ok[:, 0]] * ds.L.values[ok[:, 2]]
     # entries on both sides of the control threshold: fixed settings and accuracy controls
-    above = CaL >= spec.control_above_CaL * (1 - 1e-9)
+    above = np.array([spec.solve_settings(ds.Ca.values[i], ds.L.values[k])["accuracy_control"]
+                      for i, _, k, _ in ok])
     assert above.any() and (~above).any()
     picks = np.concatenate([rng.choice(np.flatnonzero(~above), 4, replace=False),
                             rng.choice(np.flatnonzero(above), 3, replace=False)])
