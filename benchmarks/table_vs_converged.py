@@ -2,8 +2,9 @@
 discretisation), at random points inside the seagrass field ranges.
 
     python benchmarks/table_vs_converged.py [--points 40] [--seed 3] [--n 128] [--steps 960]
-                                            [--table PATH]... [--references FILE.npz]
-                                            [--split] [--by-axis K] [--figure PNG]
+                                            [--sample POINTS:SEED]... [--table PATH]...
+                                            [--references FILE.npz] [--split] [--by-axis K]
+                                            [--figure PNG]
 
 The table's own check (table_accuracy.py) compares against direct solves at the table's coarse
 settings, which measures interpolation only; this script compares against a fine reference
@@ -13,7 +14,9 @@ side) instead of the shipped one; `--figure` plots their errors against Ca L;
 `--references FILE` keeps the reference solves in an .npz keyed by the points, the reference
 settings and the solver version, so that scoring a second table costs no solves; `--split`
 also solves each point at each table's own settings (cached beside `--references`) and splits
-the error into interpolation and discretisation. `--by-axis K` (with `--split`) takes the K
+the error into interpolation and discretisation. `--sample POINTS:SEED` (repeatable) scores
+several samples, each reported, then pooled (its percentiles are what docs/tables.md quotes);
+name the cache per sample, e.g. `--references refs_{points}_s{seed}.npz`. `--by-axis K` (with `--split`) takes the K
 points of largest total error and, at each, interpolates linearly in log along one axis at a
 time between its two bracketing nodes, the other three groups at the point's own values (2
 solves per axis at the table's settings): which axis's node spacing the interpolation error
@@ -38,7 +41,11 @@ def main(argv=None):
     ap.add_argument("--steps", type=int, default=960)
     ap.add_argument("--table", action="append",
                     help="table file to score (repeatable; default: the shipped table)")
-    ap.add_argument("--references", help=".npz file caching the reference solves")
+    ap.add_argument("--sample", action="append", type=_points_seed, metavar="POINTS:SEED",
+                    help="score on this sample instead of --points/--seed (repeatable: each "
+                         "sample is reported, then all pooled)")
+    ap.add_argument("--references", help=".npz file caching the reference solves ({points} and "
+                                         "{seed} in the name: one file per sample)")
     ap.add_argument("--figure", help="PNG: each table's error against Ca L")
     ap.add_argument("--split", action="store_true",
                     help="also solve each point at each table's own settings, to split its error "
@@ -55,21 +62,63 @@ def main(argv=None):
         ap.error("--by-axis needs --split (the solve at the table's settings at each point)")
     if a.references and not a.references.endswith(".npz"):
         ap.error(f"--references {a.references}: the cache is an .npz file; name it *.npz")
-    import blade
     from blade.tables import default, open_table
     tables = [(path, open_table(path)) for path in a.table] if a.table else [("shipped", default())]
-    rng = np.random.default_rng(a.seed)
-    box = {"Ca": (10, 1e5), "B": (1, 170), "KC": (6, 1000), "L": (0.2, 70)}
-    pts = {k: np.exp(rng.uniform(np.log(lo), np.log(hi), a.points)) for k, (lo, hi) in box.items()}
     S, rho_ratio = (tables[0][1].attrs[k] for k in ("S", "rho_ratio"))
     if any((ds.attrs["S"], ds.attrs["rho_ratio"]) != (S, rho_ratio) for _, ds in tables):
         raise SystemExit("the tables differ in S or rho_ratio: score them against separate references")
+    samples = a.sample or [(a.points, a.seed)]
+    if len(samples) > 1 and a.references and "{seed}" not in a.references:
+        ap.error(f"--references {a.references}: with several --sample, name the cache per "
+                 "sample with {points} and {seed} (e.g. refs_{points}_s{seed}.npz)")
+    pooled = {name: [] for name, _ in tables}
+    for points, seed in samples:
+        b = argparse.Namespace(**{**vars(a), "points": points, "seed": seed})
+        if a.references:
+            b.references = a.references.format(points=points, seed=seed)
+        for name, e, CaL in _score(b, tables, S, rho_ratio):
+            pooled[name].append((e, CaL))
+    if len(samples) > 1:
+        print(f"pooled over the {len(samples)} samples:")
+        for name, ds in tables:
+            e = np.concatenate([x for x, _ in pooled[name]])
+            print(f"  table {name} ({ds.attrs.get('fingerprint', '?')}), {e.size} points: median "
+                  f"{np.median(e) * 100:.2f} %, 95th pct {np.percentile(e, 95) * 100:.2f} %, "
+                  f"max {e.max() * 100:.1f} %, {int(np.sum(e > 0.02))} above 2 %")
+    if a.figure:
+        _figure(a, tables, {name: (np.concatenate([x for x, _ in v]),
+                                   np.concatenate([c for _, c in v])) for name, v in pooled.items()},
+                samples)
+
+
+def _points_seed(text):
+    """argparse type of --sample: 'POINTS:SEED', two integers, POINTS > 0."""
+    try:
+        points, seed = (int(x) for x in text.split(":"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected POINTS:SEED, e.g. 120:4") from None
+    if points <= 0:
+        raise argparse.ArgumentTypeError(f"{text!r}: the number of points must be positive")
+    return points, seed
+
+
+def _sample(points, seed):
+    """``points`` random points of the field box, log-uniform in each group."""
+    rng = np.random.default_rng(seed)
+    box = {"Ca": (10, 1e5), "B": (1, 170), "KC": (6, 1000), "L": (0.2, 70)}
+    return {k: np.exp(rng.uniform(np.log(lo), np.log(hi), points)) for k, (lo, hi) in box.items()}
+
+
+def _score(a, tables, S, rho_ratio):
+    """Score each table on the sample (a.points, a.seed); print its figures and yield (name,
+    errors, Ca L) over the points whose reference solved."""
+    import blade
+    pts = _sample(a.points, a.seed)
     t0 = time.perf_counter()
     ref = _references(a, pts, S, rho_ratio)
     ok = ~np.isnan(ref)
     print(f"{a.points} field points (seed {a.seed}), reference n={a.n}, {a.steps} steps/period: "
           f"{int((~ok).sum())} reference solves failed, {time.perf_counter() - t0:.0f} s")
-    scored = []
     for name, ds in tables:
         est, flag = blade.effective_length(Ca=pts["Ca"], B=pts["B"], L=pts["L"], KC=pts["KC"],
                                            table=ds, warn=False, return_extrapolated=True)
@@ -98,9 +147,7 @@ def main(argv=None):
                       f"{np.percentile(x, 95) * 100:.2f} %, max {x.max() * 100:.1f} %")
             if a.by_axis:
                 _by_axis(a.by_axis, pts, ds, est, own, ref, ok & ~np.isnan(own))
-        scored.append((name, ds, e))
-    if a.figure:
-        _figure(a, pts, ok, scored)
+        yield name, e, (pts["Ca"] * pts["L"])[ok]
 
 
 def _by_axis(k, pts, ds, est, own, ref, ok):
@@ -144,20 +191,23 @@ def _by_axis(k, pts, ds, est, own, ref, ok):
               + "".join(f" {c}" for c in cols))
 
 
-def _figure(a, pts, ok, scored):
+def _figure(a, tables, errors, samples):
+    """Each table's error against Ca L over all scored points (pooled over the samples)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    CaL = (pts["Ca"] * pts["L"])[ok]
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
-    for (name, ds, e), m in zip(scored, itertools.cycle("os^vDx")):
+    for (name, ds), m in zip(tables, itertools.cycle("os^vDx")):
+        e, CaL = errors[name]
         lab = (f"{name}: controls above Ca L = {ds.attrs['control_above_CaL']:g}"
                if "control_above_CaL" in ds.attrs else f"{name}: fixed settings")
         ax.loglog(CaL, 100 * e + 1e-3, m, mfc="none",
                   label=f"{lab} (p95 {np.percentile(e, 95) * 100:.2f} %)")
     ax.axhline(2, color="k", lw=0.8, ls="--")
+    n = len(next(iter(errors.values()))[0])
+    seeds = ", ".join(str(seed) for _, seed in samples)
     ax.set(xlabel="Ca L", ylabel="|table / converged solve - 1|  [%]",
-           title=f"{ok.sum()} random seagrass field points (seed {a.seed})")
+           title=f"{n} random seagrass field points (seed{'s' if len(samples) > 1 else ''} {seeds})")
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(a.figure, dpi=120)
