@@ -26,6 +26,16 @@ def kc_kinks():
     return up, down, floor
 
 
+def _with_midpoints(nodes, lo, hi):
+    """``nodes`` with the geometric midpoint of every interval inside [lo, hi] inserted."""
+    out = [nodes[0]]
+    for a, b in zip(nodes[:-1], nodes[1:]):
+        if lo <= a and b <= hi:
+            out.append(float(np.sqrt(a * b)))
+        out.append(b)
+    return out
+
+
 def default_axis(name):
     """The default table axis ``name`` ("B", "L" or "KC"); see TableSpec."""
     if name == "B":
@@ -34,8 +44,13 @@ def default_axis(name):
         return list(np.geomspace(0.1, 100.0, 19))
     if name == "KC":
         up, down, floor = kc_kinks()
-        return (list(np.geomspace(3.0, up, 5)) + list(np.geomspace(up, down, 5)[1:])
-                + [float(np.sqrt(down * floor)), floor, float(np.sqrt(floor * 1000.0)), 1000.0])
+        coarse = (list(np.geomspace(3.0, up, 5)) + list(np.geomspace(up, down, 5)[1:])
+                  + [float(np.sqrt(down * floor)), floor, float(np.sqrt(floor * 1000.0)), 1000.0])
+        # the previous (13-node) axis above, with geometric midpoints where the field samples'
+        # error concentrated (docs/tables.md, "Grid"): KC 5.3-12, the field's low end, and
+        # above the C_M dip, where the intervals were 2.3-2.7x wide. KC is interpolated
+        # linearly (its kinks), so halving an interval cuts its smooth-part error about 4x.
+        return _with_midpoints(_with_midpoints(coarse, 5.0, 12.5), down, 1000.0)
     raise ValueError(f"no default axis {name!r}")
 
 

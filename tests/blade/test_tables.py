@@ -132,7 +132,8 @@ def test_default_table_is_physical_and_complete():
     # the bound where l_e/l may exceed 1 is physical, not a number: only a blade driven below
     # its first natural frequency can (docs/tables.md, blade.linear). Above resonance every
     # value, solved or filled, stays below 0.95 (measured 0.88); every value above 1.2 is at
-    # f_n/f > 1.1 (measured 1.16) and KC < 10
+    # f_n/f > 1.1 (measured 1.16) and below KC = 12, where the drag takes over (measured: up
+    # to the node 10.57)
     from blade.linear import natural_frequency_ratio
     fnf = natural_frequency_ratio(Ca=ds.Ca.values[:, None, None, None],
                                   B=ds.B.values[None, :, None, None],
@@ -145,7 +146,7 @@ def test_default_table_is_physical_and_complete():
         a = ds[v].transpose("Ca", "B", "L", "KC").values
         assert a[fnf < 1.0].max() < 0.95, v
         above = a > 1.2
-        assert fnf[above].min() > 1.1 and KC[above].max() < 10, v
+        assert fnf[above].min() > 1.1 and KC[above].max() < 12, v
     # drag-dominated (KC >= 12): l_e/l falls with Ca; rises of more than 10 % between solved
     # neighbours are rare jumps between periodic states (0.12 %, docs/tables.md)
     a = ds.le_dissipation.where((ds.status == 0) & (ds.KC >= 12)).values
@@ -229,6 +230,26 @@ def test_default_kc_axis_has_nodes_on_the_coefficient_kinks():
         assert min(abs(np.log(np.asarray(axis) / k))) < 1e-9
     ds = T.default()
     np.testing.assert_allclose(sorted(ds.KC.values), axis, rtol=1e-9)
+
+
+def test_default_kc_axis_spacing_over_the_field_range():
+    """KC is interpolated linearly in log KC, so its error grows with the square of the node
+    spacing. Over the seagrass field range (KC 6-1000, Luhar & Nepf 2016 section 3.2) no
+    interval of the default axis may be wider than 1.66x (the Ca and L axes are 1.47x; the
+    previous 13-node axis had 2.3-2.7x above KC 26, docs/tables.md "Grid"), and each added
+    node is the geometric midpoint of two nodes of that axis, which stay nodes exactly (so a
+    build can reuse the previous table's entries)."""
+    k = np.asarray(T.TableSpec().KC)
+    assert np.all(np.diff(k) > 0) and k[0] == 3.0 and k[-1] == 1000.0
+    field = (k[1:] > 6.0) & (k[:-1] < 1000.0)
+    assert np.max(k[1:][field] / k[:-1][field]) <= 1.66
+    up, down, floor = T.kc_kinks()
+    previous = (list(np.geomspace(3.0, up, 5)) + list(np.geomspace(up, down, 5)[1:])
+                 + [np.sqrt(down * floor), floor, np.sqrt(floor * 1000.0), 1000.0])
+    assert set(previous) <= set(k.tolist())
+    for x in sorted(set(k.tolist()) - set(previous)):
+        i = np.searchsorted(previous, x)
+        assert x == pytest.approx(np.sqrt(previous[i - 1] * previous[i]), rel=1e-12)
 
 
 def test_cli_table_build_custom_axes_keep_the_kc_kinks(tmp_path, capsys):
