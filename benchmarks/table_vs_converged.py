@@ -16,12 +16,13 @@ settings and the solver version, so that scoring a second table costs no solves;
 also solves each point at each table's own settings (cached beside `--references`) and splits
 the error into interpolation and discretisation. `--sample POINTS:SEED` (repeatable) scores
 several samples, each reported, then pooled (its percentiles are what docs/tables.md quotes);
-name the cache per sample, e.g. `--references refs_{points}_s{seed}.npz`. `--by-axis K` (with `--split`) takes the K
-points of largest total error and, at each, interpolates linearly in log along one axis at a
-time between its two bracketing nodes, the other three groups at the point's own values (2
-solves per axis at the table's settings): which axis's node spacing the interpolation error
-comes from, and so where a refinement pays; and the same with that axis's spacing halved (its
-geometric midpoint solved too: 3 solves per axis), what the refinement would give there.
+name the cache per sample, e.g. `--references refs_{points}_s{seed}.npz`. `--by-axis K` (with
+`--split`) takes the K points of largest total error and, at each, interpolates linearly in
+log along one axis at a time between its two bracketing nodes, the other three groups at the
+point's own values (2 solves per axis at the table's settings): which axis's node spacing the
+interpolation error comes from, and so where a refinement pays; and the same with that axis's
+spacing halved (its geometric midpoint solved too: 3 solves per axis), what the refinement
+would give there.
 Field ranges (Luhar & Nepf 2016, section 3.2): Ca 10-1.6e5 (capped at the table's 1e5),
 B 1-170, KC 6-1000, L 0.2-70.
 """
@@ -68,7 +69,8 @@ def main(argv=None):
     if any((ds.attrs["S"], ds.attrs["rho_ratio"]) != (S, rho_ratio) for _, ds in tables):
         raise SystemExit("the tables differ in S or rho_ratio: score them against separate references")
     samples = a.sample or [(a.points, a.seed)]
-    if len(samples) > 1 and a.references and "{seed}" not in a.references:
+    if (len(samples) > 1 and a.references
+            and not ("{points}" in a.references and "{seed}" in a.references)):
         ap.error(f"--references {a.references}: with several --sample, name the cache per "
                  "sample with {points} and {seed} (e.g. refs_{points}_s{seed}.npz)")
     pooled = {name: [] for name, _ in tables}
